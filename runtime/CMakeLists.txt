@@ -1,0 +1,18 @@
+# agv_runtime: what vehicle software links. Eigen only (ONNX protobuf joins in
+# the inference issue); no OpenCV, YAML or DDS here.
+add_library(agv_runtime
+  src/status.cpp
+  src/geometry.cpp
+  src/tentacles.cpp
+  src/zones.cpp
+  src/global_path.cpp
+  src/state_spec.cpp
+  src/state_builder.cpp
+  src/action.cpp
+)
+add_library(agv::runtime ALIAS agv_runtime)
+target_include_directories(agv_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(agv_runtime PUBLIC Eigen3::Eigen)
+target_compile_options(agv_runtime PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -1,0 +1,51 @@
+#pragma once
+// Exact 2D primitives shared by the runtime and the simulator: ray casts,
+// segment clipping against an axis-aligned box, circle/box overlap.
+#include <optional>
+
+#include "agv/vec2.hpp"
+
+namespace agv {
+
+struct Circle {
+  Vec2 center;
+  double radius = 0.0;
+};
+
+struct Segment {
+  Vec2 a;
+  Vec2 b;
+};
+
+// Axis-aligned box [x_min, x_max] x [y_min, y_max] (in some local frame).
+struct Box {
+  double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+};
+
+// Distance t >= 0 along the unit direction `dir` from `origin` to the first
+// point of the circle's boundary; nullopt when the ray misses. A ray that
+// starts inside the circle hits at t = 0 (the sensor is inside an obstacle).
+std::optional<double> ray_circle(Vec2 origin, Vec2 dir, const Circle& c);
+
+// Distance t >= 0 along the unit direction `dir` to segment `s`; nullopt on a
+// miss or when the ray is parallel to the segment.
+std::optional<double> ray_segment(Vec2 origin, Vec2 dir, const Segment& s);
+
+// Parameter interval [t0, t1] (0 <= t0 <= t1 <= 1) of a + t (b - a) inside the
+// closed box (Liang-Barsky clipping); nullopt when the segment misses the box.
+struct Interval {
+  double t0 = 0.0, t1 = 0.0;
+};
+std::optional<Interval> clip_segment_to_box(Vec2 a, Vec2 b, const Box& box);
+
+// Euclidean distance from p to the closed segment.
+double distance_to_segment(Vec2 p, const Segment& s);
+
+// True when the closed disk and the closed box share a point.
+bool circle_overlaps_box(const Circle& c, const Box& box);
+
+// Points where the segment crosses the circle boundary (0, 1 or 2 of them);
+// `out` must hold 2. Returns how many were written.
+int segment_circle_crossings(const Segment& s, Vec2 center, double radius, Vec2* out);
+
+}  // namespace agv

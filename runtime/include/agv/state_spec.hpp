@@ -1,0 +1,50 @@
+#pragma once
+// The state S = [S_obs, S_o, S_edge, xi_target] of the paper's section 3.1,
+// laid out as a flat float vector. The spec is versioned; its hash (FNV-1a 64
+// over a canonical description) travels with every model, so a runtime never
+// feeds a network a state it was not trained on.
+//
+// Layout (all features normalized to roughly [-1, 1] or [0, 1]):
+//   S_obs     sectors      minimum range per angular sector / range_max
+//             n            free length of D_s per reference tentacle / L_D
+//             n            free length of D_b per reference tentacle / L_b
+//   S_o       4            speed / speed_max, sin and cos of the heading error,
+//                          lateral offset / (aisle_width / 2)
+//   S_edge    2            distance to the left and right edge / aisle_width
+//   xi_target 4            target point p_target and the next path point
+//                          p'_target in the body frame / lookahead
+// p_target is the path point `lookahead` ahead of the AGV's projection
+// (capped at the local goal), p'_target `next_gap` beyond it.
+#include <cstdint>
+#include <string>
+
+#include "agv/laser_scan.hpp"
+#include "agv/tentacles.hpp"
+#include "agv/zones.hpp"
+
+namespace agv {
+
+struct StateSpec {
+  static constexpr int kVersion = 1;
+
+  LaserConfig laser;
+  int sectors = 12;
+  TentacleFamily tentacles{0.5, 1.6, 15};  // reference family for the free-length features
+  ZoneConfig zones;
+  double speed_max = 0.5;   // [m/s]
+  double lookahead = 1.5;   // [m]
+  double next_gap = 0.5;    // [m]
+
+  Status validate() const;
+  int size() const { return sectors + 2 * tentacles.n + 4 + 2 + 4; }
+  int free_length_offset() const { return sectors; }
+  int ego_offset() const { return sectors + 2 * tentacles.n; }
+  // Canonical one-line description; the hash is taken over it.
+  std::string describe() const;
+  std::uint64_t hash() const;
+};
+
+// Hex form used in model metadata ("0x" + 16 digits).
+std::string hash_to_hex(std::uint64_t h);
+
+}  // namespace agv

@@ -1,0 +1,53 @@
+#pragma once
+// Planar vectors and poses. World frame: x along the aisle, y to the left,
+// theta counter-clockwise from +x. Body frame: x forward, y left, origin at the
+// AGV's centre of mass o (the paper's Fig. 1).
+#include <cmath>
+
+namespace agv {
+
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+inline double norm2(Vec2 a) { return a.x * a.x + a.y * a.y; }
+inline Vec2 left_normal(Vec2 a) { return {-a.y, a.x}; }
+
+struct Pose2 {
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+
+  Vec2 position() const { return {x, y}; }
+  Vec2 heading() const { return {std::cos(theta), std::sin(theta)}; }
+};
+
+// World point -> body frame of `pose`.
+inline Vec2 to_body(const Pose2& pose, Vec2 p) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double dx = p.x - pose.x, dy = p.y - pose.y;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+// Body point of `pose` -> world frame.
+inline Vec2 to_world(const Pose2& pose, Vec2 p) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  return {pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y};
+}
+
+// Angle wrapped into [-pi, pi).
+inline double wrap_angle(double a) {
+  constexpr double two_pi = 2.0 * M_PI;
+  a = std::fmod(a + M_PI, two_pi);
+  if (a < 0) a += two_pi;
+  return a - M_PI;
+}
+
+}  // namespace agv

@@ -1,0 +1,47 @@
+#pragma once
+// The zones swept along a tentacle (the paper's Fig. 1 and section 2.2):
+// the collision zone D_s (width W_s, length L_D) and the warning zone D_b
+// (wider and longer). A zone is a band of constant width centred on the
+// tentacle's arc, starting at the AGV's centre o, heading along body +x.
+//
+// For each zone we compute the *free length*: the arc length s at which the
+// band swept over [0, s] first touches an obstacle, an edge or a scan point.
+// The result is exact (no sampling) and lies in [0, length]; a value equal to
+// `length` means the zone is clear.
+#include <span>
+
+#include "agv/geometry.hpp"
+#include "agv/status.hpp"
+
+namespace agv {
+
+struct Band {
+  double width = 0.5;   // full width across the arc [m]
+  double length = 1.5;  // arc length along the tentacle [m]
+};
+
+struct ZoneConfig {
+  Band collision{0.5, 1.5};  // D_s: W_s slightly above the body width W_r
+  Band warning{0.8, 3.0};    // D_b: 0.8 m x 2 L_D
+
+  Status validate() const;
+};
+
+// `curvature` is the tentacle's signed curvature (body frame); all geometry in
+// the body frame of the AGV (origin o, x forward, y left).
+double free_length(double curvature, const Band& band, const Circle& obstacle);
+double free_length(double curvature, const Band& band, const Segment& edge);
+
+// Free lengths of both zones against a cloud of points (the laser returns),
+// given as parallel coordinate arrays in the body frame. Vectorized, allocates
+// nothing; non-finite coordinates are never inside a band.
+struct ZoneFreeLengths {
+  double collision = 0.0;
+  double warning = 0.0;
+};
+ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones,
+                             std::span<const float> xs, std::span<const float> ys);
+
+inline bool hits(double free, const Band& band) { return free < band.length; }
+
+}  // namespace agv

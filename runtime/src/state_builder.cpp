@@ -1,0 +1,124 @@
+#include "agv/state_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace agv {
+namespace {
+
+float clampf(double v, double lo, double hi) { return static_cast<float>(std::clamp(v, lo, hi)); }
+
+}  // namespace
+
+StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
+  const int n = spec_.laser.beams;
+  beam_cos_.resize(n);
+  beam_sin_.resize(n);
+  xs_.resize(n);
+  ys_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double a = spec_.laser.mount_yaw + spec_.laser.angle(i);
+    beam_cos_[i] = static_cast<float>(std::cos(a));
+    beam_sin_[i] = static_cast<float>(std::sin(a));
+  }
+}
+
+void StateBuilder::prepare(const GlobalPath& path) {
+  if (near_edges_.capacity() < path.edges().size()) near_edges_.reserve(path.edges().size());
+}
+
+void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float> sector_min) {
+  const LaserConfig& laser = spec_.laser;
+  const int beams = laser.beams, sectors = spec_.sectors;
+  std::fill(sector_min.begin(), sector_min.end(), 1.0f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float mx = static_cast<float>(laser.mount.x), my = static_cast<float>(laser.mount.y);
+  for (int i = 0; i < beams; ++i) {
+    float r = ranges[i];
+    switch (classify_range(r, laser)) {
+      case BeamReading::unknown: r = static_cast<float>(laser.range_min); break;
+      case BeamReading::no_return: r = nan; break;
+      case BeamReading::hit: break;
+    }
+    xs_[i] = mx + r * beam_cos_[i];
+    ys_[i] = my + r * beam_sin_[i];
+    const float normalized = std::isnan(r) ? 1.0f : r / static_cast<float>(laser.range_max);
+    float& m = sector_min[static_cast<std::size_t>(i) * sectors / beams];
+    m = std::min(m, normalized);
+  }
+}
+
+void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose) {
+  // Only edges the longest zone could reach matter: the zone stays within
+  // length + width/2 of o.
+  const double reach = spec_.zones.warning.length + 0.5 * spec_.zones.warning.width;
+  near_edges_.clear();
+  for (const Segment& e : path.edges()) {
+    if (distance_to_segment(pose.position(), e) > reach) continue;
+    near_edges_.push_back({to_body(pose, e.a), to_body(pose, e.b)});
+  }
+}
+
+ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
+  ZoneFreeLengths f = free_lengths(curvature, spec_.zones, xs_, ys_);
+  for (const Segment& e : near_edges_) {
+    f.collision = std::min(f.collision, free_length(curvature, spec_.zones.collision, e));
+    f.warning = std::min(f.warning, free_length(curvature, spec_.zones.warning, e));
+  }
+  return f;
+}
+
+Status StateBuilder::build(const Observation& obs, std::span<float> state) {
+  if (state.size() != static_cast<std::size_t>(spec_.size()))
+    return {StatusCode::invalid_argument, "state buffer holds " + std::to_string(state.size()) +
+                                              " floats, the spec needs " + std::to_string(spec_.size())};
+  if (obs.ranges.size() != static_cast<std::size_t>(spec_.laser.beams))
+    return {StatusCode::invalid_argument, "scan has " + std::to_string(obs.ranges.size()) +
+                                              " ranges, the spec needs " + std::to_string(spec_.laser.beams)};
+  if (obs.path == nullptr) return {StatusCode::invalid_argument, "observation has no global path"};
+  if (!std::isfinite(obs.pose.x) || !std::isfinite(obs.pose.y) || !std::isfinite(obs.pose.theta) ||
+      !std::isfinite(obs.speed))
+    return {StatusCode::invalid_argument, "pose or speed is not finite"};
+  const GlobalPath& path = *obs.path;
+  prepare(path);
+
+  // S_obs: sector minima, then the free length of each reference tentacle.
+  scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
+  collect_near_edges(path, obs.pose);
+  const TentacleFamily& fam = spec_.tentacles;
+  float* free_s = state.data() + spec_.free_length_offset();
+  float* free_b = free_s + fam.n;
+  for (int k = 0; k < fam.n; ++k) {
+    const ZoneFreeLengths f = free_lengths_for(fam.curvature(k));
+    free_s[k] = static_cast<float>(f.collision / spec_.zones.collision.length);
+    free_b[k] = static_cast<float>(f.warning / spec_.zones.warning.length);
+  }
+
+  // S_o and S_edge from the projection onto the path.
+  projection_ = path.project(obs.pose.position());
+  const double half = 0.5 * path.aisle_width();
+  const double heading_error = wrap_angle(obs.pose.theta - std::atan2(projection_.tangent.y, projection_.tangent.x));
+  float* ego = state.data() + spec_.ego_offset();
+  ego[0] = clampf(obs.speed / spec_.speed_max, -2.0, 2.0);
+  ego[1] = static_cast<float>(std::sin(heading_error));
+  ego[2] = static_cast<float>(std::cos(heading_error));
+  ego[3] = clampf(projection_.lateral / half, -2.0, 2.0);
+  ego[4] = clampf((half - projection_.lateral) / path.aisle_width(), -1.0, 2.0);
+  ego[5] = clampf((half + projection_.lateral) / path.aisle_width(), -1.0, 2.0);
+
+  // xi_target: p_target and p'_target in the body frame.
+  const double goal = obs.goal_s < 0 ? path.length() : std::min(obs.goal_s, path.length());
+  const double s_target = std::min(projection_.s + spec_.lookahead, goal);
+  const Vec2 target = to_body(obs.pose, path.point_at(s_target));
+  const Vec2 next = to_body(obs.pose, path.point_at(s_target + spec_.next_gap));
+  const double scale = 1.0 / spec_.lookahead;
+  ego[6] = clampf(target.x * scale, -2.0, 2.0);
+  ego[7] = clampf(target.y * scale, -2.0, 2.0);
+  ego[8] = clampf(next.x * scale, -2.0, 2.0);
+  ego[9] = clampf(next.y * scale, -2.0, 2.0);
+  return Status::Ok();
+}
+
+}  // namespace agv

@@ -1,0 +1,39 @@
+# The trainer side: simulator, scripted policies, evaluation, pictures and the
+# `agv` command. Links what the runtime must not: yaml-cpp, OpenCV, CHOLMOD.
+find_package(yaml-cpp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(benchmark REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+
+add_library(agv_sim
+  sim/scenario.cpp
+  sim/path_smoother.cpp
+  sim/footprint.cpp
+  sim/laser_scanner.cpp
+  sim/environment.cpp
+  sim/random_scenario.cpp
+  policies/scripted_policies.cpp
+  eval/episode.cpp
+)
+target_include_directories(agv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(agv_sim PUBLIC agv_runtime yaml-cpp ${CHOLMOD_LIBRARY})
+target_compile_options(agv_sim PRIVATE $<$<CONFIG:Release>:-O3>)
+
+add_library(agv_viz viz/scene_png.cpp)
+target_include_directories(agv_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(agv_viz PUBLIC agv_sim opencv_core opencv_imgproc opencv_imgcodecs)
+
+add_executable(agv
+  cli/main.cpp
+  cli/scenario_arg.cpp
+  cli/json_out.cpp
+  cli/sim_command.cpp
+  cli/bench_command.cpp
+  bench/sim_bench.cpp
+)
+target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+target_link_libraries(agv PRIVATE agv_sim agv_viz CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
+target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)

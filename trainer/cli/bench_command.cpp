@@ -1,0 +1,53 @@
+// agv bench TARGET: Google Benchmark suites. --json prints Google Benchmark's
+// JSON (figures as counters); other flags pass through (--benchmark_filter=...).
+#include <benchmark/benchmark.h>
+
+#include <map>
+
+#include "bench/benchmarks.hpp"
+#include "cli/commands.hpp"
+
+namespace agv::cli {
+namespace {
+
+struct BenchArgs {
+  std::string target;
+  bool json = false;
+  double min_time = 0.5;
+  std::vector<std::string> extra;
+};
+
+int run_bench(const BenchArgs& a) {
+  static const std::map<std::string, void (*)()> targets = {{"sim", bench::register_sim_benchmarks}};
+  const auto it = targets.find(a.target);
+  if (it == targets.end()) {
+    std::fprintf(stderr, "agv bench: unknown target '%s' (known: sim)\n", a.target.c_str());
+    return 2;
+  }
+  it->second();
+  std::vector<std::string> args = {"agv-bench", "--benchmark_min_time=" + std::to_string(a.min_time)};
+  if (a.json) args.push_back("--benchmark_format=json");
+  args.insert(args.end(), a.extra.begin(), a.extra.end());
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  int argc = static_cast<int>(argv.size());
+  benchmark::Initialize(&argc, argv.data());
+  if (benchmark::ReportUnrecognizedArguments(argc, argv.data())) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
+}  // namespace
+
+Runner add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* sub = app.add_subcommand("bench", "Run a benchmark suite (Google Benchmark): sim");
+  sub->add_option("target", args->target, "What to measure: sim")->required();
+  sub->add_flag("--json", args->json, "Print Google Benchmark's JSON");
+  sub->add_option("--min-time", args->min_time, "Minimum seconds per benchmark")->check(CLI::Range(0.01, 600.0));
+  sub->add_option("--benchmark-args", args->extra, "Extra Google Benchmark flags, e.g. --benchmark_filter=step");
+  return [args] { return run_bench(*args); };
+}
+
+}  // namespace agv::cli

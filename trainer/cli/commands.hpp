@@ -1,0 +1,15 @@
+#pragma once
+// The `agv` command's subcommands. Each registers its options on the app and
+// returns a runner. Exit codes (DESIGN.md): 0 success, 1 a check that ran and
+// failed, 2 bad input or usage (one line on stderr).
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace agv::cli {
+
+using Runner = std::function<int()>;
+
+Runner add_sim_command(CLI::App& app);
+Runner add_bench_command(CLI::App& app);
+
+}  // namespace agv::cli

@@ -1,0 +1,38 @@
+// agv: the trainer-side front door. `agv SUBCOMMAND --help` for each.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"agv-tentacle: DRL tentacle obstacle avoidance for AGVs (simulator, trainer, tools)"};
+  app.require_subcommand(1);
+  std::map<CLI::App*, agv::cli::Runner> runners;
+  auto add = [&](agv::cli::Runner (*make)(CLI::App&)) {
+    const std::size_t before = app.get_subcommands({}).size();
+    agv::cli::Runner r = make(app);
+    runners[app.get_subcommands({}).at(before)] = std::move(r);
+  };
+  add(agv::cli::add_sim_command);
+  add(agv::cli::add_bench_command);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "agv: %s\n", e.what());
+    return 2;
+  }
+  try {
+    for (auto& [sub, run] : runners)
+      if (sub->parsed()) return run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agv: %s\n", e.what());
+    return 2;
+  }
+  return 2;
+}

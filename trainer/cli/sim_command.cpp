@@ -1,0 +1,78 @@
+// agv sim: one episode of a scripted policy, reported as text or JSON, with an
+// optional picture of the run.
+#include <cstdio>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/json_out.hpp"
+#include "cli/scenario_arg.hpp"
+#include "policies/scripted_policies.hpp"
+#include "viz/scene_png.hpp"
+
+namespace agv::cli {
+namespace {
+
+struct SimArgs {
+  std::string scenario;
+  std::string policy = "tentacle-rule";
+  std::string png;
+  std::uint64_t seed = 1;
+  bool json = false;
+  int fan_every = 30;
+};
+
+int fail(const Status& s) {
+  std::fprintf(stderr, "agv sim: %s\n", s.message().c_str());
+  return 2;
+}
+
+int run_sim(const SimArgs& a) {
+  auto scenario = resolve_scenario(a.scenario, a.seed);
+  if (!scenario.ok()) return fail(scenario.status());
+  const sim::EnvConfig cfg;
+  auto env = sim::Environment::create(*scenario, cfg);
+  if (!env.ok()) return fail(Status{env.status().code(), scenario->name + ": " + env.status().message()});
+  const sim::Environment initial = *env;
+
+  const StateSpec spec = eval::state_spec_for(cfg);
+  std::unique_ptr<policies::Policy> policy;
+  if (a.policy == "straight") policy = policies::make_straight_policy(cfg.speed);
+  else policy = policies::make_tentacle_rule_policy(spec, {});
+  StateBuilder builder(spec);
+  const eval::EpisodeRecord rec = eval::run_episode(*env, *policy, builder, {a.png.empty() ? 0 : a.fan_every});
+
+  if (!a.png.empty()) {
+    const std::string title = scenario->name + "  policy " + policy->name() + "  outcome " + sim::to_string(rec.outcome);
+    const cv::Mat img = viz::render_scene(initial, {{policy->name(), rec.trajectory, viz::layer_color(0)}}, rec.fans,
+                                          {90.0, title});
+    if (Status s = viz::write_png(a.png, img); !s.ok()) return fail(s);
+  }
+  if (a.json) {
+    std::cout << to_json(rec).dump() << "\n";
+  } else {
+    std::printf("scenario %s, policy %s: %s after %d steps", scenario->name.c_str(), policy->name().c_str(),
+                sim::to_string(rec.outcome), rec.steps);
+    if (rec.contact) std::printf(" (%s at x=%.3f y=%.3f)", rec.contact->with.c_str(), rec.contact->at.x, rec.contact->at.y);
+    std::printf("\nreward: tangent %.2f  normal %.2f  collision %.2f  zone %.2f  total %.2f\n", rec.reward.tangent,
+                rec.reward.normal, rec.reward.collision, rec.reward.zone, rec.reward.total());
+    if (!a.png.empty()) std::printf("picture: %s\n", a.png.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner add_sim_command(CLI::App& app) {
+  auto args = std::make_shared<SimArgs>();
+  CLI::App* sub = app.add_subcommand("sim", "Run one simulated episode with a scripted policy");
+  sub->add_option("--scenario", args->scenario, "Scenario YAML file, shipped scenario name, or 'random'")->required();
+  sub->add_option("--policy", args->policy, "straight | tentacle-rule")
+      ->check(CLI::IsMember({"straight", "tentacle-rule"}));
+  sub->add_option("--png", args->png, "Write a picture of the episode to this PNG file");
+  sub->add_option("--seed", args->seed, "Seed for --scenario random");
+  sub->add_option("--fan-every", args->fan_every, "Draw the tentacle fan every N steps in the PNG")->check(CLI::Range(1, 100000));
+  sub->add_flag("--json", args->json, "Print one JSON object: outcome, collision, steps, trajectory, reward");
+  return [args] { return run_sim(*args); };
+}
+
+}  // namespace agv::cli

@@ -1,0 +1,52 @@
+#include "eval/episode.hpp"
+
+namespace agv::eval {
+
+StateSpec state_spec_for(const sim::EnvConfig& cfg) {
+  StateSpec spec;
+  spec.laser = cfg.laser;
+  spec.zones = cfg.zones;
+  spec.speed_max = cfg.speed;
+  return spec;
+}
+
+namespace {
+
+FanSnapshot snapshot(const sim::Environment& env, const TentacleFamily& fam, int chosen) {
+  FanSnapshot f;
+  f.pose = env.pose();
+  f.chosen = chosen;
+  for (int k = 0; k < fam.n; ++k) {
+    f.curvatures.push_back(fam.curvature(k));
+    f.classes.push_back(classify(env.zone_contacts(fam.curvature(k))));
+  }
+  return f;
+}
+
+}  // namespace
+
+EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, StateBuilder& builder,
+                          const EpisodeOptions& opts) {
+  EpisodeRecord rec;
+  std::vector<float> ranges(builder.spec().laser.beams);
+  std::vector<float> state(builder.spec().size());
+  rec.trajectory.push_back(env.pose());
+  builder.prepare(env.path());
+  while (env.outcome() == sim::Outcome::running) {
+    env.scan(ranges);
+    const Observation obs{ranges, env.pose(), env.speed(), &env.path(), env.goal_s()};
+    if (Status s = builder.build(obs, state); !s.ok()) break;  // cannot happen with a matching spec
+    const policies::Command cmd = policy.act({builder, state, env.path(), env.pose(), env.goal_s()});
+    if (opts.fan_every > 0 && env.steps() % opts.fan_every == 0)
+      rec.fans.push_back(snapshot(env, builder.spec().tentacles, cmd.tentacle));
+    const sim::StepResult r = env.step(cmd.curvature, cmd.speed);
+    rec.reward += r.reward;
+    rec.trajectory.push_back(env.pose());
+  }
+  rec.outcome = env.outcome();
+  rec.contact = env.contact();
+  rec.steps = env.steps();
+  return rec;
+}
+
+}  // namespace agv::eval

@@ -1,0 +1,41 @@
+#pragma once
+// Runs one episode of a policy in an environment and records what happened:
+// outcome, first contact, the trajectory, the summed reward terms, and the
+// tentacle fan (with each tentacle's exact eq. (4) class) at chosen moments.
+#include <optional>
+#include <vector>
+
+#include "agv/state_builder.hpp"
+#include "policies/policy.hpp"
+#include "sim/environment.hpp"
+
+namespace agv::eval {
+
+// The state spec that matches a simulator configuration (same laser, zones
+// and speed), with the default reference tentacles.
+StateSpec state_spec_for(const sim::EnvConfig& cfg);
+
+struct FanSnapshot {
+  Pose2 pose;
+  std::vector<double> curvatures;
+  std::vector<ZoneClass> classes;
+  int chosen = -1;
+};
+
+struct EpisodeRecord {
+  sim::Outcome outcome = sim::Outcome::running;
+  std::optional<sim::Contact> contact;
+  int steps = 0;
+  std::vector<Pose2> trajectory;  // start pose, then one pose per step
+  sim::RewardTerms reward;
+  std::vector<FanSnapshot> fans;
+};
+
+struct EpisodeOptions {
+  int fan_every = 0;  // record the fan every this many steps (0: never)
+};
+
+EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, StateBuilder& builder,
+                          const EpisodeOptions& opts = {});
+
+}  // namespace agv::eval

@@ -1,0 +1,34 @@
+#pragma once
+// What a driving policy sees and returns in the simulator. Scripted baselines
+// and (later) the learned actor implement the same interface.
+#include <memory>
+#include <span>
+#include <string>
+
+#include "agv/global_path.hpp"
+#include "agv/state_builder.hpp"
+
+namespace agv::policies {
+
+struct PolicyInput {
+  const StateBuilder& state;      // holds the last scan's points and projection
+  std::span<const float> s;       // the state vector it built
+  const GlobalPath& path;
+  Pose2 pose;
+  double goal_s = 0.0;
+};
+
+struct Command {
+  double curvature = 0.0;  // [1/m]
+  double speed = 0.0;      // [m/s]; 0 = stop
+  int tentacle = -1;       // index in the reference family, when the policy picks one
+};
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  virtual Command act(const PolicyInput& in) = 0;
+};
+
+}  // namespace agv::policies

@@ -1,0 +1,160 @@
+#include "sim/environment.hpp"
+
+#include <cmath>
+
+#include "sim/kinematics.hpp"
+
+namespace agv::sim {
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::running: return "running";
+    case Outcome::success: return "success";
+    case Outcome::collision: return "collision";
+    case Outcome::edge: return "edge";
+    case Outcome::timeout: return "timeout";
+  }
+  return "unknown";
+}
+
+Result<GlobalPath> build_global_path(const std::vector<PathItem>& items, double aisle_width, const EnvConfig& cfg) {
+  auto dense = densify_path(items, cfg.path_spacing);
+  if (!dense.ok()) return dense.status();
+  auto smooth = smooth_path(*dense, cfg.smoother);
+  if (!smooth.ok()) return smooth.status();
+  return GlobalPath::create(*smooth, aisle_width);
+}
+
+Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg) {
+  if (Status s = cfg.laser.validate(); !s.ok()) return s;
+  if (Status s = cfg.zones.validate(); !s.ok()) return s;
+  if (!(cfg.dt > 0) || !(cfg.speed > 0)) return Status{StatusCode::invalid_argument, "dt and speed must be positive"};
+  auto path = build_global_path(sc.path, sc.aisle_width, cfg);
+  if (!path.ok()) return Status{path.status().code(), "path: " + path.status().message()};
+  Environment env(cfg, std::move(path).value());
+
+  for (const AgvSpec& a : sc.agvs) {
+    auto p = build_global_path(a.path, sc.aisle_width, cfg);
+    if (!p.ok()) return Status{p.status().code(), "agv path: " + p.status().message()};
+    env.agvs_.push_back({a.start, std::move(p).value(), a.speed});
+  }
+  for (const ObstacleSpec& o : sc.obstacles) env.obstacles_.push_back({{o.position, o.radius}, o.velocity});
+
+  if (!std::isfinite(sc.start.x) || !std::isfinite(sc.start.y) || !std::isfinite(sc.start.theta))
+    return Status{StatusCode::invalid_argument, "start pose is not finite"};
+  env.pose_ = sc.start;
+  const double s0 = env.path_.project(sc.start.position()).s;
+  env.goal_s_ = s0 + sc.goal_distance;
+  if (env.goal_s_ > env.path_.length() + 1e-9)
+    return Status{StatusCode::invalid_argument, "the goal (" + std::to_string(sc.goal_distance) +
+                                                    " m ahead of the start) lies beyond the path end"};
+  env.max_steps_ = sc.max_steps > 0 ? sc.max_steps
+                                    : static_cast<int>(std::ceil(cfg.timeout_factor * sc.goal_distance / (cfg.speed * cfg.dt)));
+  env.rng_.reseed(sc.seed);
+  env.gather_geometry();
+
+  for (std::size_t i = 0; i < env.circles_.size(); ++i)
+    if (overlaps(cfg.body, env.pose_, env.circles_[i]))
+      return Status{StatusCode::invalid_argument, "the start pose overlaps obstacle " + std::to_string(i)};
+  for (const Segment& e : env.path_.edges())
+    if (overlaps(cfg.body, env.pose_, e)) return Status{StatusCode::invalid_argument, "the start pose touches an aisle edge"};
+  return env;
+}
+
+void Environment::gather_geometry() {
+  circles_.clear();
+  for (const MovingCircle& m : obstacles_) circles_.push_back(m.circle);
+  segments_.assign(path_.edges().begin(), path_.edges().end());
+  for (const OtherAgv& a : agvs_)
+    for (const Segment& s : cfg_.body.sides(a.pose)) segments_.push_back(s);
+}
+
+void Environment::move_others() {
+  for (MovingCircle& m : obstacles_) m.circle.center = m.circle.center + cfg_.dt * m.velocity;
+  for (OtherAgv& a : agvs_) {
+    const PathProjection proj = a.path.project(a.pose.position());
+    if (proj.s >= a.path.length()) continue;  // parked at its path end
+    const Vec2 target = to_body(a.pose, a.path.point_at(proj.s + cfg_.other_agv_lookahead));
+    const double curvature = 2.0 * target.y / std::max(1e-6, norm2(target));
+    a.pose = drive_arc(a.pose, curvature, a.speed * cfg_.dt);
+  }
+}
+
+void Environment::scan(std::span<float> ranges) { scanner_.scan(pose_, circles_, segments_, &rng_, ranges); }
+
+ZoneContacts Environment::zone_contacts(double curvature) const {
+  const ZoneConfig& z = cfg_.zones;
+  const double reach = z.warning.length + 0.5 * z.warning.width;
+  ZoneContacts c;
+  auto test = [&](const auto& shape_body, bool& in_collision, bool& in_warning) {
+    in_collision = in_collision || hits(free_length(curvature, z.collision, shape_body), z.collision);
+    in_warning = in_warning || hits(free_length(curvature, z.warning, shape_body), z.warning);
+  };
+  for (const Circle& circle : circles_) {
+    if (norm(circle.center - pose_.position()) - circle.radius > reach) continue;
+    test(Circle{to_body(pose_, circle.center), circle.radius}, c.collision_obstacle, c.warning_obstacle);
+  }
+  const std::size_t edges = path_.edges().size();
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const Segment& s = segments_[i];
+    if (distance_to_segment(pose_.position(), s) > reach) continue;
+    const Segment body{to_body(pose_, s.a), to_body(pose_, s.b)};
+    if (i < edges) test(body, c.collision_edge, c.warning_edge);
+    else test(body, c.collision_obstacle, c.warning_obstacle);  // other AGVs are obstacles
+  }
+  return c;
+}
+
+bool Environment::completed(const Pose2& before) const {
+  // Eq. (1): xi_0 = o - p_target must point along g = p'_target - p_target,
+  // and the last displacement must have a positive component along g.
+  const Vec2 target = path_.point_at(goal_s_);
+  const Vec2 g = path_.tangent_at(goal_s_);
+  const Vec2 xi = pose_.position() - target;
+  const Vec2 step = pose_.position() - before.position();
+  return dot(xi, g) > 0.0 && dot(step, g) > 0.0;
+}
+
+StepResult Environment::step(double curvature, double speed) {
+  StepResult r;
+  if (outcome_ != Outcome::running) {
+    r.outcome = outcome_;
+    return r;
+  }
+  if (!std::isfinite(curvature) || !std::isfinite(speed)) curvature = 0.0, speed = 0.0;  // unusable command: stop
+  const RewardConfig& w = cfg_.reward;
+  r.zone = classify(zone_contacts(curvature));
+  r.reward.zone = w.w_zone * zone_reward(r.zone);
+
+  const Pose2 before = pose_;
+  const PathProjection p0 = path_.project(before.position());
+  move_others();
+  pose_ = drive_arc(pose_, curvature, speed * cfg_.dt);
+  speed_ = speed;
+  ++steps_;
+  gather_geometry();
+
+  const PathProjection p1 = path_.project(pose_.position());
+  const double full_step = cfg_.speed * cfg_.dt;
+  r.reward.tangent = w.w_tangent * (p1.s - p0.s) / full_step;
+  r.reward.normal = -w.w_normal * (std::abs(p1.lateral) - std::abs(p0.lateral)) / full_step;
+
+  auto contact = [&](Outcome o, std::string with) {
+    outcome_ = o;
+    contact_ = Contact{std::move(with), pose_.position()};
+    r.reward.collision = w.collision;
+  };
+  for (std::size_t i = 0; i < circles_.size() && outcome_ == Outcome::running; ++i)
+    if (overlaps(cfg_.body, pose_, circles_[i])) contact(Outcome::collision, "obstacle " + std::to_string(i));
+  for (std::size_t i = 0; i < agvs_.size() && outcome_ == Outcome::running; ++i)
+    if (overlaps(cfg_.body, pose_, cfg_.body, agvs_[i].pose)) contact(Outcome::collision, "agv " + std::to_string(i));
+  for (std::size_t i = 0; i < path_.edges().size() && outcome_ == Outcome::running; ++i)
+    if (overlaps(cfg_.body, pose_, path_.edges()[i])) contact(Outcome::edge, "edge");
+
+  if (outcome_ == Outcome::running && completed(before)) outcome_ = Outcome::success;
+  if (outcome_ == Outcome::running && steps_ >= max_steps_) outcome_ = Outcome::timeout;
+  r.outcome = outcome_;
+  return r;
+}
+
+}  // namespace agv::sim

@@ -1,0 +1,116 @@
+#pragma once
+// One simulated episode: the aisle and its global path, static and moving
+// obstacles, other AGVs, and the controlled AGV. 10 Hz steps (Table 2).
+//
+// An environment is a value: cheap to move, no threads, deterministic given
+// the scenario and its seed. A worker thread owns many of them.
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "agv/global_path.hpp"
+#include "agv/zone_class.hpp"
+#include "agv/zones.hpp"
+#include "sim/footprint.hpp"
+#include "sim/laser_scanner.hpp"
+#include "sim/path_smoother.hpp"
+#include "sim/reward.hpp"
+#include "sim/scenario.hpp"
+
+namespace agv::sim {
+
+struct EnvConfig {
+  double dt = 0.1;            // [s], 10 Hz
+  double speed = 0.5;         // cruise speed v [m/s], for the reward scale and the timeout
+  Footprint body;             // D_r, 0.6 m x 0.4 m
+  LaserConfig laser;
+  double range_noise = 0.01;  // [m], per beam
+  ZoneConfig zones;
+  RewardConfig reward;
+  SmootherConfig smoother;
+  double path_spacing = 0.05;  // densification before smoothing [m]
+  double timeout_factor = 3.0; // max steps = factor * goal_distance / (v dt)
+  double other_agv_lookahead = 1.0;  // pure pursuit for the other AGVs [m]
+};
+
+enum class Outcome { running, success, collision, edge, timeout };
+const char* to_string(Outcome o);
+
+struct Contact {
+  std::string with;  // "obstacle 0", "agv 1", "edge"
+  Vec2 at;           // the AGV centre at the first contact
+};
+
+struct StepResult {
+  RewardTerms reward;
+  Outcome outcome = Outcome::running;
+  ZoneClass zone = ZoneClass::clear;  // eq. (4) class of the chosen tentacle
+};
+
+// A moving round obstacle.
+struct MovingCircle {
+  Circle circle;
+  Vec2 velocity;
+};
+
+// Another AGV: follows its own path by pure pursuit, a dynamic obstacle.
+struct OtherAgv {
+  Pose2 pose;
+  GlobalPath path;
+  double speed;
+};
+
+class Environment {
+ public:
+  static Result<Environment> create(const Scenario& scenario, const EnvConfig& cfg);
+
+  const EnvConfig& config() const { return cfg_; }
+  const GlobalPath& path() const { return path_; }
+  const Pose2& pose() const { return pose_; }
+  double speed() const { return speed_; }
+  double goal_s() const { return goal_s_; }
+  int steps() const { return steps_; }
+  int max_steps() const { return max_steps_; }
+  Outcome outcome() const { return outcome_; }
+  const std::optional<Contact>& contact() const { return contact_; }
+  std::span<const MovingCircle> obstacles() const { return obstacles_; }
+  std::span<const OtherAgv> other_agvs() const { return agvs_; }
+
+  // The laser scan at the current pose (spec: config().laser.beams ranges).
+  void scan(std::span<float> ranges);
+  // Exact eq. (4) contacts of a tentacle of `curvature` from the current pose,
+  // against the true obstacles, other AGVs and aisle edges.
+  ZoneContacts zone_contacts(double curvature) const;
+  // Drive one step along `curvature` at `speed` (0 = stop).
+  StepResult step(double curvature, double speed);
+
+ private:
+  Environment(const EnvConfig& cfg, GlobalPath path) : cfg_(cfg), path_(std::move(path)), scanner_(cfg.laser, cfg.range_noise) {}
+  void move_others();
+  void gather_geometry();
+  bool completed(const Pose2& before) const;
+
+  EnvConfig cfg_;
+  GlobalPath path_;
+  LaserScanner scanner_;
+  Rng rng_;
+  std::vector<MovingCircle> obstacles_;
+  std::vector<OtherAgv> agvs_;
+  Pose2 pose_;
+  double speed_ = 0.0;
+  double goal_s_ = 0.0;
+  int steps_ = 0;
+  int max_steps_ = 0;
+  Outcome outcome_ = Outcome::running;
+  std::optional<Contact> contact_;
+  // Scratch, rebuilt after every move: obstacles as circles, and segments
+  // (edges first, then the other AGVs' sides).
+  std::vector<Circle> circles_;
+  std::vector<Segment> segments_;
+};
+
+// Densify + CHOLMOD-smooth a scenario path into a GlobalPath.
+Result<GlobalPath> build_global_path(const std::vector<PathItem>& items, double aisle_width, const EnvConfig& cfg);
+
+}  // namespace agv::sim

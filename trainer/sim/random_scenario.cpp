@@ -1,0 +1,111 @@
+#include "sim/random_scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "agv/global_path.hpp"
+#include "sim/rng.hpp"
+
+namespace agv::sim {
+
+Status RandomScenarioConfig::validate() const {
+  if (!(aisle_width > 0) || !(aisle_length > goal_distance + 2.0) || !(goal_distance > 2.0))
+    return {StatusCode::invalid_argument, "need aisle_width > 0, goal_distance > 2 and aisle_length > goal_distance + 2"};
+  if (!(obstacle_radius > 0) || obstacles_min < 0 || obstacles_max < obstacles_min || obstacles_max > 32)
+    return {StatusCode::invalid_argument, "need obstacle_radius > 0 and 0 <= obstacles_min <= obstacles_max <= 32"};
+  const double widest = 0.5 * aisle_width + obstacle_radius;  // gap beside an obstacle on the wall
+  if (!(min_gap > 0) || min_gap >= widest)
+    return {StatusCode::invalid_argument, "min_gap must be positive and leave room for obstacles"};
+  return Status::Ok();
+}
+
+Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
+  Rng rng(seed ^ 0x5ce7a1105ce7a110ULL);
+  Scenario sc;
+  sc.name = "random-" + std::to_string(seed);
+  sc.seed = seed;
+  sc.aisle_width = cfg.aisle_width;
+  sc.goal_distance = cfg.goal_distance;
+
+  // Path: straight, or straight - gentle arc - straight, of about aisle_length.
+  sc.path.push_back(Vec2{0.0, 0.0});
+  if (rng.bernoulli(cfg.curve_probability)) {
+    const double first = rng.uniform(1.5, 4.0);
+    const double radius = rng.uniform(3.0, 8.0);
+    const double angle = rng.uniform(15.0, 50.0) * (rng.bernoulli(0.5) ? 1.0 : -1.0);
+    const double arc_len = radius * std::abs(angle) * M_PI / 180.0;
+    const double rest = std::max(1.0, cfg.aisle_length - first - arc_len);
+    const double h = angle * M_PI / 180.0;
+    sc.path.push_back(Vec2{first, 0.0});
+    sc.path.push_back(PathArc{radius, angle});
+    // The closing straight continues along the arc's end heading; its start is
+    // the arc's end point, computed as densify_path will.
+    const double side = angle > 0 ? 1.0 : -1.0;
+    const Vec2 end{first + radius * std::sin(std::abs(h)), side * radius * (1.0 - std::cos(h))};
+    sc.path.push_back(Vec2{end.x + rest * std::cos(h), end.y + rest * std::sin(h)});
+  } else {
+    sc.path.push_back(Vec2{cfg.aisle_length, 0.0});
+  }
+  auto dense = densify_path(sc.path, 0.05);
+  auto path = GlobalPath::create(*dense, cfg.aisle_width);
+  const GlobalPath& gp = *path;
+
+  // Start pose near the path start.
+  const double s0 = rng.uniform(0.0, std::max(0.0, gp.length() - cfg.goal_distance - 1.0));
+  const double lateral0 = rng.uniform(-cfg.start_lateral, cfg.start_lateral);
+  const Vec2 t0 = gp.tangent_at(s0);
+  const Vec2 p0 = gp.point_at(s0) + lateral0 * left_normal(t0);
+  sc.start = {p0.x, p0.y, std::atan2(t0.y, t0.x) + rng.uniform(-cfg.start_heading, cfg.start_heading)};
+
+  // Obstacles between 1.5 m ahead of the start and the goal. Each leaves at
+  // least min_gap on one side; obstacles on opposite sides are far enough
+  // apart along the path for the AGV to swing between them.
+  const double half = 0.5 * cfg.aisle_width, r = cfg.obstacle_radius;
+  // The wider gap beside an obstacle at offset c is (half - r) + |c|.
+  const double min_lateral = std::max(0.0, cfg.min_gap - (half - r));
+  const double max_lateral = std::max(min_lateral, half - 0.1);  // centre inside the aisle
+  const int count = rng.integer(cfg.obstacles_min, cfg.obstacles_max);
+  std::vector<std::pair<double, double>> placed;  // (s, lateral)
+  for (int tries = 0; static_cast<int>(placed.size()) < count && tries < 200; ++tries) {
+    const double s = rng.uniform(s0 + 1.5, s0 + cfg.goal_distance - 0.3);
+    const double side = rng.bernoulli(0.5) ? 1.0 : -1.0;
+    const double lateral = side * rng.uniform(min_lateral, max_lateral);
+    bool ok = true;
+    for (const auto& [ps, pl] : placed) {
+      const bool same_side = (pl > 0) == (lateral > 0);
+      if (std::abs(ps - s) < (same_side ? 2.0 * r : 1.8 + 2.0 * r)) ok = false;
+    }
+    if (!ok) continue;
+    placed.emplace_back(s, lateral);
+    const Vec2 t = gp.tangent_at(s);
+    ObstacleSpec o;
+    o.position = gp.point_at(s) + lateral * left_normal(t);
+    o.radius = r;
+    if (rng.bernoulli(cfg.moving_probability)) {
+      const double speed = rng.uniform(-cfg.max_obstacle_speed, cfg.max_obstacle_speed);
+      o.velocity = speed * t;
+    }
+    sc.obstacles.push_back(o);
+  }
+
+  // Oncoming AGVs: start beyond the goal on the left half and drive back
+  // along the path, offset to their right.
+  for (int i = 0; i < cfg.other_agvs; ++i) {
+    const double s_start = std::min(gp.length(), s0 + cfg.goal_distance + 1.0 + 1.5 * i);
+    const double offset = 0.5 * half;
+    AgvSpec a;
+    for (double s = s_start; s > -2.0; s -= 0.5) {
+      const double sc_s = std::clamp(s, 0.0, gp.length());
+      const Vec2 t = gp.tangent_at(sc_s);
+      a.path.push_back(gp.point_at(sc_s) + (s - sc_s) * t + offset * left_normal(t));
+    }
+    const Vec2 t = gp.tangent_at(s_start);
+    const Vec2 p = std::get<Vec2>(a.path.front());
+    a.start = {p.x, p.y, std::atan2(-t.y, -t.x)};
+    a.speed = cfg.other_agv_speed;
+    sc.agvs.push_back(std::move(a));
+  }
+  return sc;
+}
+
+}  // namespace agv::sim

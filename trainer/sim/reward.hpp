@@ -1,0 +1,31 @@
+#pragma once
+// The reward of the paper's eq. (3): R = r^q + r^n + r^c + r^D.
+//   r^q  progress along the path tangent, w_tangent * delta_s / (v dt):
+//        +w_tangent for a full step forward, negative when backing away
+//   r^n  -w_normal * delta|d_n| / (v dt): negative when the normal distance to
+//        the path grows, positive when the AGV returns to it
+//   r^c  collision penalty (-100) on contact with an obstacle, an AGV or an edge
+//   r^D  eq. (4) for the chosen tentacle (zone_class.hpp), times w_zone
+// The scaling by v dt keeps r^q and r^n comparable to r^D whatever the speed.
+namespace agv::sim {
+
+struct RewardConfig {
+  double w_tangent = 1.0;
+  double w_normal = 1.0;
+  double collision = -100.0;
+  double w_zone = 1.0;
+};
+
+struct RewardTerms {
+  double tangent = 0.0;    // r^q
+  double normal = 0.0;     // r^n
+  double collision = 0.0;  // r^c
+  double zone = 0.0;       // r^D
+  double total() const { return tangent + normal + collision + zone; }
+  RewardTerms& operator+=(const RewardTerms& o) {
+    tangent += o.tangent, normal += o.normal, collision += o.collision, zone += o.zone;
+    return *this;
+  }
+};
+
+}  // namespace agv::sim

@@ -1,0 +1,58 @@
+#pragma once
+// A scenario: the aisle, the global path, the AGV's start, the obstacles and
+// the other AGVs of one episode. Loaded from YAML (see trainer/scenarios/ for
+// the format, documented in README.md) or drawn by random_scenario.hpp.
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "agv/status.hpp"
+#include "agv/vec2.hpp"
+
+namespace agv::sim {
+
+// A path is a list of points and arcs. An arc continues from the heading of
+// the segment (or arc) before it: positive angle = left turn.
+struct PathArc {
+  double radius = 1.0;     // [m], > 0
+  double angle_deg = 90.0; // signed
+};
+using PathItem = std::variant<Vec2, PathArc>;
+
+struct ObstacleSpec {
+  Vec2 position;
+  double radius = 0.5;
+  Vec2 velocity;  // [m/s]; zero for a static obstacle
+};
+
+// Another AGV in the aisle: a dynamic obstacle that drives its own path.
+struct AgvSpec {
+  Pose2 start;
+  std::vector<PathItem> path;
+  double speed = 0.5;
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  double aisle_width = 2.0;
+  std::vector<PathItem> path;
+  Pose2 start;
+  std::vector<ObstacleSpec> obstacles;
+  std::vector<AgvSpec> agvs;
+  std::uint64_t seed = 0;
+  // The local target p_target lies this far along the path ahead of the
+  // start's projection (Table 2: 5 m ahead of where avoidance starts).
+  double goal_distance = 5.0;
+  int max_steps = 0;  // 0: derived from the goal distance (see EnvConfig)
+};
+
+// Parses YAML text; `source` names the file in error messages. Errors are
+// one line: "FILE:LINE: key 'path[2].arc.radius': must be positive".
+Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string& source = "<string>");
+Result<Scenario> load_scenario(const std::string& path);
+
+// Dense polyline of a path (spacing <= `spacing` metres along lines and arcs).
+Result<std::vector<Vec2>> densify_path(const std::vector<PathItem>& items, double spacing);
+
+}  // namespace agv::sim
