@@ -8,6 +8,7 @@ add_executable(agv_runtime_tests
   runtime/global_path_test.cpp
   runtime/state_test.cpp
   runtime/action_test.cpp
+  runtime/alloc_counter.cpp
 )
 target_link_libraries(agv_runtime_tests PRIVATE agv_runtime GTest::gtest_main)
 gtest_discover_tests(agv_runtime_tests)
@@ -25,8 +26,12 @@ if(AGV_BUILD_TRAINER)
   target_compile_definitions(agv_sim_tests PRIVATE AGV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/trainer/scenarios")
   gtest_discover_tests(agv_sim_tests)
 
-  # The command line, as users call it.
-  add_test(NAME cli.sim_straight_collides
-    COMMAND ${CMAKE_COMMAND} -DAGV=$<TARGET_FILE:agv> -DOUT=${CMAKE_CURRENT_BINARY_DIR}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_cli_test.cmake)
+  # The command line, as users call it: runs the real `agv` binary.
+  find_package(nlohmann_json REQUIRED)
+  add_executable(agv_cli_tests cli/agv_cli_test.cpp)
+  target_link_libraries(agv_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(agv_cli_tests PRIVATE AGV_BIN="$<TARGET_FILE:agv>"
+                             AGV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(agv_cli_tests agv)
+  gtest_discover_tests(agv_cli_tests)
 endif()

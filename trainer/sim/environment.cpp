@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sim/completion.hpp"
 #include "sim/kinematics.hpp"
 
 namespace agv::sim {
@@ -106,13 +107,7 @@ ZoneContacts Environment::zone_contacts(double curvature) const {
 }
 
 bool Environment::completed(const Pose2& before) const {
-  // Eq. (1): xi_0 = o - p_target must point along g = p'_target - p_target,
-  // and the last displacement must have a positive component along g.
-  const Vec2 target = path_.point_at(goal_s_);
-  const Vec2 g = path_.tangent_at(goal_s_);
-  const Vec2 xi = pose_.position() - target;
-  const Vec2 step = pose_.position() - before.position();
-  return dot(xi, g) > 0.0 && dot(step, g) > 0.0;
+  return avoidance_complete(pose_.position(), before.position(), path_.point_at(goal_s_), path_.tangent_at(goal_s_));
 }
 
 StepResult Environment::step(double curvature, double speed) {

@@ -10,8 +10,13 @@ namespace agv::sim {
 Result<std::vector<Vec2>> smooth_path(std::span<const Vec2> points, const SmootherConfig& cfg) {
   const std::size_t n = points.size();
   if (n < 3) return std::vector<Vec2>(points.begin(), points.end());
-  if (!(cfg.lambda >= 0) || !(cfg.end_weight > 0))
-    return Status{StatusCode::invalid_argument, "smoother needs lambda >= 0 and end_weight > 0"};
+  if (!(cfg.length >= 0) || !std::isfinite(cfg.length) || !(cfg.end_weight > 0))
+    return Status{StatusCode::invalid_argument, "smoother needs a finite length >= 0 and end_weight > 0"};
+  double spacing = 0.0;
+  for (std::size_t i = 1; i < n; ++i) spacing += norm(points[i] - points[i - 1]);
+  spacing /= static_cast<double>(n - 1);
+  if (!(spacing > 0)) return Status{StatusCode::invalid_argument, "smoother needs distinct points"};
+  const double lambda = std::pow(cfg.length / spacing, 4.0);
 
   CholmodCommon common;
   cholmod_common* cc = common.get();
@@ -33,7 +38,7 @@ Result<std::vector<Vec2>> smooth_path(std::span<const Vec2> points, const Smooth
   for (std::size_t row = 1; row + 1 < n; ++row) {
     // lambda * d d^T for d = row's stencil; keep the upper triangle (a <= b).
     for (int a = 0; a < 3; ++a)
-      for (int b = a; b < 3; ++b) add(row - 1 + a, row - 1 + b, cfg.lambda * coef[a] * coef[b]);
+      for (int b = a; b < 3; ++b) add(row - 1 + a, row - 1 + b, lambda * coef[a] * coef[b]);
   }
   CholmodPtr<cholmod_sparse> A(cholmod_triplet_to_sparse(t.get(), t->nnz, cc), {cc});
   CholmodPtr<cholmod_dense> B(cholmod_allocate_dense(n, 2, n, CHOLMOD_REAL, cc), {cc});

@@ -7,6 +7,10 @@
 // (fidelity plus a discrete curvature penalty), with the end points pinned by
 // a large weight. The normal equations (W + lambda D^T D) P = W Q are a banded
 // SPD system, factored once (supernodal Cholesky) and solved for x and y.
+//
+// lambda is set from a length: the penalty smooths over about `length`
+// metres when lambda = (length / h)^4 for point spacing h, so the result does
+// not depend on how densely the path was sampled.
 #include <span>
 #include <vector>
 
@@ -16,7 +20,7 @@
 namespace agv::sim {
 
 struct SmootherConfig {
-  double lambda = 4.0;      // curvature weight relative to fidelity
+  double length = 0.25;     // smoothing length [m]; 0 disables smoothing
   double end_weight = 1e6;  // pins the first and last point
 };
 

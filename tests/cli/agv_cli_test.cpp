@@ -1,0 +1,100 @@
+// End-to-end tests of the `agv` command line: real binary, real files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+CommandResult agv(const std::string& args) {
+  const std::string err_file = std::string(AGV_TEST_TMP) + "/agv_cli_stderr.txt";
+  const std::string cmd = std::string(AGV_BIN) + " " + args + " 2>" + err_file;
+  CommandResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+TEST(AgvSim, StraightPolicyHitsTheFirstPaperObstacle) {
+  const CommandResult r = agv("sim --scenario paper-straight.yaml --policy straight --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "collision");
+  EXPECT_EQ(j["collision"]["with"], "obstacle 0");
+  EXPECT_NEAR(j["collision"]["x"].get<double>(), 2.40, 1e-9);
+  EXPECT_NEAR(j["collision"]["y"].get<double>(), 0.0, 1e-12);
+  EXPECT_EQ(j["steps"], 48);
+  EXPECT_EQ(j["trajectory"].size(), 49u);
+  EXPECT_EQ(j["trajectory"][0].size(), 3u);
+  EXPECT_EQ(j["reward"]["collision"], -100.0);
+  for (const char* term : {"tangent", "normal", "zone", "total"}) EXPECT_TRUE(j["reward"].contains(term));
+}
+
+TEST(AgvSim, TentacleRuleSucceedsOnBothPaperScenariosAndDraws) {
+  for (const char* name : {"paper-straight", "paper-turn"}) {
+    const std::string png = std::string(AGV_TEST_TMP) + "/" + name + ".png";
+    std::remove(png.c_str());
+    const CommandResult r = agv(std::string("sim --scenario ") + name + " --policy tentacle-rule --json --png " + png);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["outcome"], "success") << name;
+    EXPECT_FALSE(j.contains("collision"));
+    std::ifstream f(png, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), {});
+    ASSERT_GT(bytes.size(), 5000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  }
+}
+
+TEST(AgvSim, BadInputExitsTwoWithOneLine) {
+  const std::string bad = std::string(AGV_TEST_TMP) + "/broken.yaml";
+  std::ofstream(bad) << "aisle_width: 2\npath:\n  - [0, 0]\n  - {arc: {radius: 0, angle_deg: 90}}\nstart: {x: 0, y: 0}\n";
+  CommandResult r = agv("sim --scenario " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("broken.yaml:4"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("path[1].arc.radius"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(agv("sim --scenario /no/such/file.yaml").exit_code, 2);
+  EXPECT_EQ(agv("sim --scenario paper-straight --policy teleport").exit_code, 2);
+  EXPECT_EQ(agv("sim").exit_code, 2);
+  EXPECT_EQ(agv("frobnicate").exit_code, 2);
+  EXPECT_EQ(agv("sim --scenario paper-straight --png /no/such/dir/x.png").exit_code, 2);
+}
+
+TEST(AgvSim, RandomScenarioIsSeeded) {
+  const CommandResult a = agv("sim --scenario random --seed 5 --json");
+  const CommandResult b = agv("sim --scenario random --seed 5 --json");
+  const CommandResult c = agv("sim --scenario random --seed 6 --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+}
+
+TEST(AgvHelp, EverySubcommandHasHelp) {
+  for (const char* sub : {"sim", "bench"}) {
+    const CommandResult r = agv(std::string(sub) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.out.find("--"), std::string::npos) << sub;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,141 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "agv/state_builder.hpp"
+#include "alloc_counter.hpp"
+
+namespace agv {
+namespace {
+
+GlobalPath straight_path() {
+  const std::vector<Vec2> pts{{0, 0}, {20, 0}};
+  return *GlobalPath::create(pts, 2.0);
+}
+
+struct Fixture : ::testing::Test {
+  StateSpec spec;
+  GlobalPath path = straight_path();
+  std::vector<float> ranges = std::vector<float>(spec.laser.beams, std::numeric_limits<float>::infinity());
+  std::vector<float> state = std::vector<float>(spec.size());
+};
+
+TEST(StateSpec, SizeAndLayout) {
+  const StateSpec spec;
+  EXPECT_EQ(spec.size(), 12 + 2 * 15 + 4 + 2 + 4);
+  EXPECT_EQ(spec.free_length_offset(), 12);
+  EXPECT_EQ(spec.ego_offset(), 42);
+  EXPECT_TRUE(spec.validate().ok());
+}
+
+TEST(StateSpec, HashIsStableAndSensitive) {
+  const StateSpec a, b;
+  EXPECT_EQ(a.hash(), b.hash());
+  EXPECT_EQ(hash_to_hex(a.hash()).size(), 18u);
+  // The default spec's hash is part of the model contract: a change here
+  // means every shipped model must be retrained or its spec migrated.
+  EXPECT_EQ(hash_to_hex(a.hash()), "0x08aa8e8b721d09b4");
+  StateSpec c;
+  c.sectors = 16;
+  EXPECT_NE(a.hash(), c.hash());
+  StateSpec d;
+  d.zones.warning.width = 0.81;
+  EXPECT_NE(a.hash(), d.hash());
+  StateSpec e;
+  e.tentacles.rho = 1.61;
+  EXPECT_NE(a.hash(), e.hash());
+}
+
+TEST_F(Fixture, EmptyAisleOnThePathCentre) {
+  StateBuilder b(spec);
+  ASSERT_TRUE(b.build({ranges, Pose2{2, 0, 0}, 0.5, &path, -1}, state).ok());
+  for (int i = 0; i < spec.sectors; ++i) EXPECT_EQ(state[i], 1.0f);  // nothing seen
+  const int mid = spec.tentacles.middle();
+  const float* free_s = state.data() + spec.free_length_offset();
+  const float* free_b = free_s + spec.tentacles.n;
+  EXPECT_EQ(free_s[mid], 1.0f);  // straight ahead is clear
+  EXPECT_EQ(free_b[mid], 1.0f);
+  EXPECT_LT(free_s[0], 1.0f);    // the tightest left turn meets the left wall
+  EXPECT_LT(free_s[spec.tentacles.n - 1], 1.0f);
+  EXPECT_NEAR(free_s[0], free_s[spec.tentacles.n - 1], 1e-6);  // symmetric aisle
+  const float* ego = state.data() + spec.ego_offset();
+  EXPECT_FLOAT_EQ(ego[0], 1.0f);   // speed / speed_max
+  EXPECT_FLOAT_EQ(ego[1], 0.0f);   // sin heading error
+  EXPECT_FLOAT_EQ(ego[2], 1.0f);   // cos heading error
+  EXPECT_FLOAT_EQ(ego[3], 0.0f);   // lateral
+  EXPECT_FLOAT_EQ(ego[4], 0.5f);   // left edge 1 m / 2 m
+  EXPECT_FLOAT_EQ(ego[5], 0.5f);
+  EXPECT_FLOAT_EQ(ego[6], 1.0f);   // p_target = lookahead straight ahead
+  EXPECT_FLOAT_EQ(ego[7], 0.0f);
+  EXPECT_NEAR(ego[8], (1.5 + 0.5) / 1.5, 1e-6);
+}
+
+TEST_F(Fixture, OffsetAndHeadingErrorShowInEgoFeatures) {
+  StateBuilder b(spec);
+  ASSERT_TRUE(b.build({ranges, Pose2{2, 0.5, 0.3}, 0.0, &path, -1}, state).ok());
+  const float* ego = state.data() + spec.ego_offset();
+  EXPECT_NEAR(ego[1], std::sin(0.3), 1e-6);
+  EXPECT_NEAR(ego[3], 0.5, 1e-6);
+  EXPECT_NEAR(ego[4], 0.25, 1e-6);  // 0.5 m to the left edge
+  EXPECT_NEAR(ego[5], 0.75, 1e-6);
+  EXPECT_LT(ego[7], 0.0f);          // the target is to the right of the body
+}
+
+TEST_F(Fixture, ObstacleAheadShortensTheStraightTentacle) {
+  // A return 1.0 m ahead of the scanner (at x = 0.3 + 1.0 in the body frame).
+  const int mid_beam = spec.laser.beams / 2;
+  ranges[mid_beam] = 1.0f;
+  StateBuilder b(spec);
+  ASSERT_TRUE(b.build({ranges, Pose2{2, 0, 0}, 0.5, &path, -1}, state).ok());
+  const float* free_s = state.data() + spec.free_length_offset();
+  const double beam_angle = spec.laser.angle(mid_beam);
+  EXPECT_NEAR(free_s[spec.tentacles.middle()], (0.3 + std::cos(beam_angle)) / spec.zones.collision.length, 1e-5);
+  const int sector = mid_beam * spec.sectors / spec.laser.beams;
+  EXPECT_NEAR(state[sector], 1.0 / spec.laser.range_max, 1e-6);
+}
+
+TEST_F(Fixture, NanAndNegativeRangesAreReadAsNearObstaclesNeverPropagated) {
+  for (std::size_t i = 0; i < ranges.size(); i += 7) ranges[i] = std::numeric_limits<float>::quiet_NaN();
+  ranges[5] = -1.0f;
+  StateBuilder b(spec);
+  ASSERT_TRUE(b.build({ranges, Pose2{2, 0, 0}, 0.5, &path, -1}, state).ok());
+  for (float v : state) EXPECT_TRUE(std::isfinite(v));
+  const float* free_s = state.data() + spec.free_length_offset();
+  EXPECT_LT(free_s[spec.tentacles.middle()], 0.5f);  // unknown is occupied: the AGV must be cautious
+  EXPECT_NEAR(state[0], spec.laser.range_min / spec.laser.range_max, 1e-6);
+}
+
+TEST_F(Fixture, RejectsMismatchedInputs) {
+  StateBuilder b(spec);
+  std::vector<float> short_scan(10, 1.0f);
+  EXPECT_EQ(b.build({short_scan, Pose2{}, 0.5, &path, -1}, state).code(), StatusCode::invalid_argument);
+  std::vector<float> small_state(3);
+  EXPECT_FALSE(b.build({ranges, Pose2{}, 0.5, &path, -1}, small_state).ok());
+  EXPECT_FALSE(b.build({ranges, Pose2{}, 0.5, nullptr, -1}, state).ok());
+  EXPECT_FALSE(b.build({ranges, Pose2{NAN, 0, 0}, 0.5, &path, -1}, state).ok());
+}
+
+TEST_F(Fixture, BuildAllocatesNothingAfterPrepare) {
+  StateBuilder b(spec);
+  b.prepare(path);
+  ranges[100] = 2.0f;
+  ASSERT_TRUE(b.build({ranges, Pose2{2, 0.1, 0.05}, 0.5, &path, -1}, state).ok());  // warm
+  const std::size_t before = test::allocations();
+  for (int i = 0; i < 100; ++i) {
+    const Status s = b.build({ranges, Pose2{2.0 + 0.01 * i, 0.1, 0.05}, 0.5, &path, -1}, state);
+    ASSERT_TRUE(s.ok());
+  }
+  EXPECT_EQ(test::allocations() - before, 0u);
+}
+
+TEST_F(Fixture, GoalCapsTheTarget) {
+  StateBuilder b(spec);
+  ASSERT_TRUE(b.build({ranges, Pose2{2, 0, 0}, 0.5, &path, 2.5}, state).ok());
+  const float* ego = state.data() + spec.ego_offset();
+  EXPECT_NEAR(ego[6], 0.5 / 1.5, 1e-6);  // the goal 0.5 m ahead, not the 1.5 m lookahead
+}
+
+}  // namespace
+}  // namespace agv

@@ -1,0 +1,188 @@
+#include "agv/zones.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "agv/zone_class.hpp"
+
+namespace agv {
+namespace {
+
+// Reference by brute force: the band swept over [0, s] is the union of its
+// cross-sections, so the free length is the first s (on a fine grid) whose
+// cross-section touches the shape.
+Segment cross_section(double curvature, const Band& band, double s) {
+  double x, y, heading = curvature * s;
+  if (std::abs(curvature) < 1e-12) x = s, y = 0;
+  else x = std::sin(heading) / curvature, y = (1 - std::cos(heading)) / curvature;
+  const Vec2 n{-std::sin(heading), std::cos(heading)};
+  const Vec2 c{x, y};
+  return {c + (0.5 * band.width) * n, c - (0.5 * band.width) * n};
+}
+
+bool segments_touch(const Segment& p, const Segment& q) {
+  auto orient = [](Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); };
+  const double d1 = orient(q.a, q.b, p.a), d2 = orient(q.a, q.b, p.b);
+  const double d3 = orient(p.a, p.b, q.a), d4 = orient(p.a, p.b, q.b);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+template <typename Touches>
+double brute_force(double curvature, const Band& band, Touches touches, double ds = 2e-4) {
+  for (double s = 0; s <= band.length; s += ds)
+    if (touches(cross_section(curvature, band, s))) return s;
+  return band.length;
+}
+
+const Band kBand{0.5, 1.5};
+
+TEST(ZonesStraight, CircleAheadIsHitAtItsNearSide) {
+  EXPECT_NEAR(free_length(0.0, kBand, Circle{{1.0, 0.0}, 0.2}), 0.8, 1e-12);
+}
+
+TEST(ZonesStraight, CircleBesideIsHitAtTheBandCorner) {
+  // |c_y| - W/2 = 0.15: the disk meets the band's side at x = 1 - sqrt(0.2^2 - 0.15^2).
+  EXPECT_NEAR(free_length(0.0, kBand, Circle{{1.0, 0.4}, 0.2}), 1.0 - std::sqrt(0.04 - 0.0225), 1e-12);
+  EXPECT_EQ(free_length(0.0, kBand, Circle{{1.0, 0.46}, 0.2}), kBand.length);  // 1 cm clear of the band
+}
+
+TEST(ZonesStraight, CircleBehindOrFarIsClearAndOverlapIsZero) {
+  EXPECT_EQ(free_length(0.0, kBand, Circle{{-1.0, 0.0}, 0.2}), kBand.length);
+  EXPECT_EQ(free_length(0.0, kBand, Circle{{2.0, 0.0}, 0.2}), kBand.length);
+  EXPECT_EQ(free_length(0.0, kBand, Circle{{0.1, 0.0}, 0.2}), 0.0);
+}
+
+TEST(ZonesArc, PointOnTheArcIsReachedAfterAQuarterTurn) {
+  // R = 1, centre (0, 1): body point (1, 1) lies a quarter turn along.
+  const float xs[] = {1.0f}, ys[] = {1.0f};
+  const ZoneConfig z{{0.5, 3.0}, {0.8, 3.0}};
+  const ZoneFreeLengths f = free_lengths(1.0, z, xs, ys);
+  EXPECT_NEAR(f.collision, M_PI / 2, 1e-5);
+  EXPECT_NEAR(f.warning, M_PI / 2, 1e-5);
+  const float ys_right[] = {-1.0f};
+  EXPECT_NEAR(free_lengths(-1.0, z, xs, ys_right).collision, M_PI / 2, 1e-5);  // the mirror image
+}
+
+TEST(ZonesArc, CircleOnTheArcIsHitAtItsTangent) {
+  // Disk of r = 0.1 on the centreline a quarter turn along: tangent points
+  // inside the annulus, so contact at (pi/2 - asin(0.1)) R.
+  const Band band{0.5, 3.0};
+  EXPECT_NEAR(free_length(1.0, band, Circle{{1.0, 1.0}, 0.1}), M_PI / 2 - std::asin(0.1), 1e-12);
+  EXPECT_NEAR(free_length(-1.0, band, Circle{{1.0, -1.0}, 0.1}), M_PI / 2 - std::asin(0.1), 1e-12);
+}
+
+TEST(ZonesArc, CircleInsideTheTurnIsBoundedByTheInnerEdge) {
+  // rho_c = 0.5 from C, r = 0.4: tangent radius 0.3 < inner radius 0.75, so the
+  // first contact is where the disk crosses the inner circle (law of cosines).
+  const Band band{0.5, 3.0};
+  const double delta = std::acos((0.75 * 0.75 + 0.25 - 0.16) / (2 * 0.75 * 0.5));
+  EXPECT_NEAR(free_length(1.0, band, Circle{{0.5, 1.0}, 0.4}), M_PI / 2 - delta, 1e-12);
+  EXPECT_EQ(free_length(1.0, band, Circle{{0.0, 1.0}, 0.2}), band.length);  // in the hole
+}
+
+TEST(ZonesArc, SegmentCrossingTheStartIsHitAtZero) {
+  EXPECT_EQ(free_length(1.0, kBand, Segment{{0.0, -1.0}, {0.0, 1.0}}), 0.0);
+  EXPECT_EQ(free_length(0.0, kBand, Segment{{0.0, -1.0}, {0.0, 1.0}}), 0.0);
+}
+
+TEST(ZonesStraight, WallAlongsideIsClearUntilItNarrows) {
+  EXPECT_EQ(free_length(0.0, kBand, Segment{{-1.0, 0.3}, {5.0, 0.3}}), kBand.length);
+  // A wall closing in from y = 0.5 at x = 0 to y = 0 at x = 1 meets the band at x = 0.5.
+  EXPECT_NEAR(free_length(0.0, kBand, Segment{{0.0, 0.5}, {1.0, 0.0}}), 0.5, 1e-12);
+}
+
+// Exact against brute force on random layouts: circles and segments, left,
+// right and straight tentacles, tight and wide.
+TEST(ZonesProperty, ExactMatchesBruteForce) {
+  std::mt19937 gen(42);
+  std::uniform_real_distribution<double> u(-2.5, 2.5), ur(0.05, 0.6);
+  const double curvatures[] = {0.0, 2.0, -2.0, 0.7, -0.3, 1.25};
+  const Band band{0.5, 2.0};
+  int hits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double kappa = curvatures[trial % 6];
+    const Circle c{{u(gen), u(gen)}, ur(gen)};
+    const double exact = free_length(kappa, band, c);
+    const double ref = brute_force(kappa, band, [&](const Segment& x) { return distance_to_segment(c.center, x) <= c.radius; });
+    EXPECT_NEAR(exact, ref, 5e-4) << "circle (" << c.center.x << ", " << c.center.y << ") r " << c.radius << " kappa " << kappa;
+    const Segment s{{u(gen), u(gen)}, {u(gen), u(gen)}};
+    const double exact_s = free_length(kappa, band, s);
+    const double ref_s = brute_force(kappa, band, [&](const Segment& x) { return segments_touch(x, s); });
+    EXPECT_NEAR(exact_s, ref_s, 5e-4) << "segment kappa " << kappa;
+    hits += exact < band.length;
+  }
+  EXPECT_GT(hits, 30);  // the layouts do exercise contacts
+}
+
+// The vectorized point version against a scalar atan2 reference.
+TEST(ZonesProperty, PointCloudMatchesScalarReference) {
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+  std::vector<float> xs(500), ys(500);
+  for (std::size_t i = 0; i < xs.size(); ++i) xs[i] = u(gen), ys[i] = u(gen);
+  const ZoneConfig z;
+  for (double kappa : {0.0, 2.0, -2.0, 0.5, -0.8, 1.0 / 5.0}) {
+    const ZoneFreeLengths f = free_lengths(kappa, z, xs, ys);
+    for (const Band* band : {&z.collision, &z.warning}) {
+      double best = band->length;
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        const Vec2 p{xs[i], ys[i]};
+        if (kappa == 0.0) {
+          if (std::abs(p.y) <= 0.5 * band->width && p.x >= 0 && p.x <= band->length) best = std::min(best, p.x);
+          continue;
+        }
+        const double R = 1.0 / std::abs(kappa);
+        const Vec2 q{p.x, kappa > 0 ? p.y : -p.y};
+        const double d = norm(q - Vec2{0, R});
+        if (d < R - 0.5 * band->width || d > R + 0.5 * band->width) continue;
+        double psi = std::atan2(q.x, R - q.y);
+        if (psi < 0) psi += 2 * M_PI;
+        if (psi * R <= band->length) best = std::min(best, psi * R);
+      }
+      const double got = band == &z.collision ? f.collision : f.warning;
+      EXPECT_NEAR(got, best, 2e-4) << "kappa " << kappa;
+    }
+  }
+}
+
+TEST(ZonesPoints, NonFinitePointsAreIgnored) {
+  const float xs[] = {NAN, INFINITY, 1.0f}, ys[] = {0.0f, 0.0f, NAN};
+  const ZoneConfig z;
+  const ZoneFreeLengths f = free_lengths(0.0, z, xs, ys);
+  EXPECT_EQ(f.collision, z.collision.length);
+  EXPECT_EQ(free_lengths(1.0, z, xs, ys).warning, z.warning.length);
+}
+
+// Eq. (4) with the precedence of DESIGN.md.
+TEST(ZoneClass, EachBranchOfEquation4) {
+  EXPECT_EQ(classify({}), ZoneClass::clear);
+  EXPECT_EQ(zone_reward(ZoneClass::clear), 1.0);
+  ZoneContacts c;
+  c.warning_obstacle = true;
+  EXPECT_EQ(classify(c), ZoneClass::warning_obstacle);
+  EXPECT_EQ(zone_reward(classify(c)), 0.0);
+  c.warning_edge = true;  // an edge in D_b outranks an obstacle in D_b
+  EXPECT_EQ(classify(c), ZoneClass::warning_edge);
+  EXPECT_EQ(zone_reward(classify(c)), -0.1);
+  c.collision_obstacle = true;
+  EXPECT_EQ(classify(c), ZoneClass::collision);
+  EXPECT_EQ(zone_reward(classify(c)), -1.5);
+  ZoneContacts edge_only;
+  edge_only.collision_edge = true;
+  EXPECT_EQ(classify(edge_only), ZoneClass::collision);
+  ZoneContacts warn_edge_only;
+  warn_edge_only.warning_edge = true;
+  EXPECT_EQ(zone_reward(classify(warn_edge_only)), -0.1);
+}
+
+TEST(ZoneConfig, ValidateRequiresTheWarningZoneToContainTheCollisionZone) {
+  EXPECT_TRUE(ZoneConfig{}.validate().ok());
+  EXPECT_FALSE((ZoneConfig{{0.9, 1.5}, {0.8, 3.0}}).validate().ok());
+  EXPECT_FALSE((ZoneConfig{{0.5, -1.0}, {0.8, 3.0}}).validate().ok());
+}
+
+}  // namespace
+}  // namespace agv
