@@ -15,4 +15,8 @@ target_include_directories(agv_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(agv_runtime PUBLIC Eigen3::Eigen)
-target_compile_options(agv_runtime PRIVATE $<$<CONFIG:Release>:-O3>)
+# -fopenmp-simd: honour `#pragma omp simd` in the hot loops (no OpenMP runtime).
+# -fno-trapping-math: nothing here installs floating-point trap handlers, and
+# without it GCC will not if-convert the branch-free selects in those loops.
+# Neither flag changes a computed value.
+target_compile_options(agv_runtime PRIVATE -fopenmp-simd -fno-trapping-math $<$<CONFIG:Release>:-O3>)

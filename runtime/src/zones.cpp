@@ -1,6 +1,5 @@
 #include "agv/zones.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +9,21 @@ namespace {
 
 constexpr double kStraight = 1e-9;  // |curvature| below this is a straight band
 constexpr double kTwoPi = 2.0 * M_PI;
+
+// The diamond pseudo-angle of (x, y): 1 - x/(|x|+|y|) for y >= 0, else
+// 3 + x/(|x|+|y|). It lies in [0, 4) and is monotone in atan2(y, x) over
+// [0, 2pi), so minima can be taken without trigonometry.
+double pseudo_angle(double x, double y) {
+  const double r = x / (std::abs(x) + std::abs(y) + 1e-300);
+  return y >= 0 ? 1.0 - r : 3.0 + r;
+}
+double wrap_positive(double psi) { return psi < 0 ? psi + kTwoPi : psi; }
+// Its inverse, as an angle in [0, 2pi).
+double angle_from_pseudo(double p) {
+  const double r = p <= 2.0 ? 1.0 - p : p - 3.0;
+  const double y = p <= 2.0 ? 1.0 - std::abs(r) : -(1.0 - std::abs(r));
+  return wrap_positive(std::atan2(y, r));
+}
 
 // Arcs are handled as left turns: a right turn is the mirror image in y.
 Vec2 mirror_if_right(double curvature, Vec2 p) { return curvature < 0 ? Vec2{p.x, -p.y} : p; }
@@ -33,13 +47,16 @@ struct ArcBand {
     const Vec2 u = p - center;
     return std::atan2(u.x, -u.y);
   }
+  // The same angle as a pseudo-angle in [0, 4).
+  double pseudo_angle_of(Vec2 p) const {
+    const Vec2 u = p - center;
+    return pseudo_angle(-u.y, u.x);
+  }
   // Free length from the first angle in [0, 2pi) at which the band is touched.
   double length_from_angle(double psi, const Band& band) const {
     return psi > phi_max ? band.length : std::min(band.length, psi * radius);
   }
 };
-
-double wrap_positive(double psi) { return psi < 0 ? psi + kTwoPi : psi; }
 
 double circle_straight(const Band& band, const Circle& c) {
   const double half = 0.5 * band.width;
@@ -93,12 +110,13 @@ double segment_arc(const ArcBand& arc, const Band& band, const Segment& s) {
   if (clip_segment_to_box(s.a, s.b, Box{0.0, 0.0, rear.a.y, rear.b.y})) return 0.0;
   // Seen from C the polar angle is monotone along a line, so the first angle of
   // segment n annulus is at an endpoint inside the annulus or a crossing of
-  // the inner or outer circle.
+  // the inner or outer circle. Candidates are compared by pseudo-angle; only
+  // the winner is converted to an angle.
   double best = std::numeric_limits<double>::infinity();
-  auto consider = [&](Vec2 p) { best = std::min(best, wrap_positive(arc.angle_of(p))); };
+  auto consider = [&](Vec2 p) { best = std::min(best, arc.pseudo_angle_of(p)); };
   for (Vec2 p : {s.a, s.b}) {
-    const double d = norm(p - arc.center);
-    if (d >= arc.inner && d <= arc.outer) consider(p);
+    const double d2 = norm2(p - arc.center);
+    if (d2 >= arc.inner * arc.inner && d2 <= arc.outer * arc.outer) consider(p);
   }
   Vec2 crossing[2];
   for (double radius_circle : {arc.inner, arc.outer}) {
@@ -106,16 +124,7 @@ double segment_arc(const ArcBand& arc, const Band& band, const Segment& s) {
     const int count = segment_circle_crossings(s, arc.center, radius_circle, crossing);
     for (int i = 0; i < count; ++i) consider(crossing[i]);
   }
-  return std::isfinite(best) ? arc.length_from_angle(best, band) : band.length;
-}
-
-// The diamond pseudo-angle of (x, y) is 1 - x/(|x|+|y|) for y >= 0, else
-// 3 + x/(|x|+|y|): in [0, 4) and monotone in atan2(y, x) over [0, 2pi), so the
-// vectorized loop can take its minimum without trigonometry. This inverts it.
-double angle_from_pseudo(double p) {
-  const double r = p <= 2.0 ? 1.0 - p : p - 3.0;
-  const double y = p <= 2.0 ? 1.0 - std::abs(r) : -(1.0 - std::abs(r));
-  return wrap_positive(std::atan2(y, r));
+  return std::isfinite(best) ? arc.length_from_angle(angle_from_pseudo(best), band) : band.length;
 }
 
 }  // namespace
@@ -144,38 +153,52 @@ double free_length(double curvature, const Band& band, const Segment& edge) {
 
 ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones,
                              std::span<const float> xs, std::span<const float> ys) {
-  using Array = Eigen::Map<const Eigen::ArrayXf>;
-  const Array x(xs.data(), static_cast<Eigen::Index>(xs.size()));
-  const Array y_raw(ys.data(), static_cast<Eigen::Index>(ys.size()));
-  const float sign = curvature < 0 ? -1.0f : 1.0f;
+  // One branch-free pass over the points for both zones, written so the
+  // compiler vectorizes it (omp simd min-reductions; NaN points fail every
+  // comparison and drop out as +inf).
+  const std::size_t n = std::min(xs.size(), ys.size());
+  const float* x = xs.data();
+  const float* y = ys.data();
   const float inf = std::numeric_limits<float>::infinity();
-  const Band bands[2] = {zones.collision, zones.warning};
-  double out[2];
+  float best_s = inf, best_b = inf;
 
   if (std::abs(curvature) < kStraight) {
-    for (int i = 0; i < 2; ++i) {
-      const float half = static_cast<float>(0.5 * bands[i].width);
-      const float len = static_cast<float>(bands[i].length);
-      const float best = ((y_raw.abs() <= half) && (x >= 0.0f) && (x <= len)).select(x, inf).minCoeff();
-      out[i] = std::min<double>(best, bands[i].length);
+    const float hs = static_cast<float>(0.5 * zones.collision.width), ls = static_cast<float>(zones.collision.length);
+    const float hb = static_cast<float>(0.5 * zones.warning.width), lb = static_cast<float>(zones.warning.length);
+#pragma omp simd reduction(min : best_s, best_b)
+    for (std::size_t i = 0; i < n; ++i) {
+      const float ay = std::fabs(y[i]);
+      const bool ahead = (x[i] >= 0.0f) & (x[i] <= lb);
+      const float in_s = ((ay <= hs) & ahead & (x[i] <= ls)) ? x[i] : inf;
+      const float in_b = ((ay <= hb) & ahead) ? x[i] : inf;
+      best_s = best_s < in_s ? best_s : in_s;
+      best_b = best_b < in_b ? best_b : in_b;
     }
-    return {out[0], out[1]};
+    return {std::min<double>(best_s, zones.collision.length), std::min<double>(best_b, zones.warning.length)};
   }
 
-  const float radius = static_cast<float>(1.0 / std::abs(curvature));
-  // Relative to C = (0, R), rotated so the start point o has angle 0:
-  // (X, Y) = (R - y, x).
-  const auto px = radius - sign * y_raw;
-  const auto py = x;
-  const auto d2 = px.square() + py.square();
-  const auto pseudo = (py >= 0.0f).select(1.0f - px / (px.abs() + py.abs()), 3.0f + px / (px.abs() + py.abs()));
-  for (int i = 0; i < 2; ++i) {
-    const ArcBand arc(std::abs(curvature), bands[i]);
-    const float a2 = static_cast<float>(arc.inner * arc.inner), b2 = static_cast<float>(arc.outer * arc.outer);
-    const float best = ((d2 >= a2) && (d2 <= b2)).select(pseudo, inf).minCoeff();
-    out[i] = std::isfinite(best) ? arc.length_from_angle(angle_from_pseudo(best), bands[i]) : bands[i].length;
+  // Relative to the turn centre C = (0, R), rotated so that the start point o
+  // has angle 0: (X, Y) = (R - y, x) for a left turn, y mirrored for a right.
+  const ArcBand arc_s(std::abs(curvature), zones.collision), arc_b(std::abs(curvature), zones.warning);
+  const float radius = static_cast<float>(arc_s.radius);
+  const float sign = curvature < 0 ? -1.0f : 1.0f;
+  const float a2s = static_cast<float>(arc_s.inner * arc_s.inner), b2s = static_cast<float>(arc_s.outer * arc_s.outer);
+  const float a2b = static_cast<float>(arc_b.inner * arc_b.inner), b2b = static_cast<float>(arc_b.outer * arc_b.outer);
+#pragma omp simd reduction(min : best_s, best_b)
+  for (std::size_t i = 0; i < n; ++i) {
+    const float px = radius - sign * y[i], py = x[i];
+    const float d2 = px * px + py * py;
+    const float r = px / (std::fabs(px) + std::fabs(py) + 1e-30f);  // +tiny: the point C itself
+    const float pseudo = py >= 0.0f ? 1.0f - r : 3.0f + r;
+    const float in_s = ((d2 >= a2s) & (d2 <= b2s)) ? pseudo : inf;
+    const float in_b = ((d2 >= a2b) & (d2 <= b2b)) ? pseudo : inf;
+    best_s = best_s < in_s ? best_s : in_s;
+    best_b = best_b < in_b ? best_b : in_b;
   }
-  return {out[0], out[1]};
+  auto to_length = [](float best, const ArcBand& arc, const Band& band) {
+    return std::isfinite(best) ? arc.length_from_angle(angle_from_pseudo(best), band) : band.length;
+  };
+  return {to_length(best_s, arc_s, zones.collision), to_length(best_b, arc_b, zones.warning)};
 }
 
 }  // namespace agv

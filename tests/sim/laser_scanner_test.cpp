@@ -40,7 +40,7 @@ TEST(LaserScanner, NoReturnIsInfinityAndPoseIsApplied) {
   EXPECT_NEAR(out[1], 2.0f, 1e-6);
 }
 
-// The per-circle beam window is an optimization: it must never miss a hit
+// The per-shape beam window is an optimization: it must never miss a hit
 // that testing every beam finds.
 TEST(LaserScanner, BeamWindowMatchesTestingEveryBeam) {
   std::mt19937 gen(3);
@@ -50,15 +50,20 @@ TEST(LaserScanner, BeamWindowMatchesTestingEveryBeam) {
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<Circle> circles;
     for (int i = 0; i < 4; ++i) circles.push_back({{u(gen), u(gen)}, ur(gen)});
+    std::vector<Segment> segments;
+    for (int i = 0; i < 3; ++i) segments.push_back({{u(gen), u(gen)}, {u(gen), u(gen)}});
     const Pose2 pose{u(gen) * 0.2, u(gen) * 0.2, ut(gen)};
     std::vector<float> out(cfg.beams);
-    scanner.scan(pose, circles, {}, nullptr, out);
+    scanner.scan(pose, circles, segments, nullptr, out);
     const Vec2 origin = to_world(pose, cfg.mount);
     for (int b = 0; b < cfg.beams; ++b) {
       const double a = pose.theta + cfg.angle(b);
       double best = cfg.range_max;
+      const Vec2 d{std::cos(a), std::sin(a)};
       for (const Circle& c : circles)
-        if (auto t = ray_circle(origin, {std::cos(a), std::sin(a)}, c)) best = std::min(best, *t);
+        if (auto t = ray_circle(origin, d, c)) best = std::min(best, *t);
+      for (const Segment& s : segments)
+        if (auto t = ray_segment(origin, d, s)) best = std::min(best, *t);
       const float expect = best >= cfg.range_max ? std::numeric_limits<float>::infinity()
                                                  : static_cast<float>(std::max(best, cfg.range_min));
       if (std::isinf(expect)) ASSERT_TRUE(std::isinf(out[b])) << "trial " << trial << " beam " << b;

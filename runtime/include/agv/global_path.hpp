@@ -23,10 +23,11 @@ struct PathProjection {
 class GlobalPath {
  public:
   // `points`: the path centreline (>= 2 distinct finite points, e.g. the
-  // smoothed path from the trainer's path tools). Collinear runs are merged to
-  // within `tolerance` metres, so a straight aisle costs one segment.
+  // smoothed path from the trainer's path tools). The centreline and the walls
+  // are simplified to within `tolerance` metres (Douglas-Peucker), so a
+  // straight aisle costs one segment per wall and a turn a few dozen.
   static Result<GlobalPath> create(std::span<const Vec2> points, double aisle_width,
-                                   double tolerance = 1e-3);
+                                   double tolerance = 5e-3);
 
   double length() const { return s_.back(); }
   double aisle_width() const { return aisle_width_; }
