@@ -1,5 +1,8 @@
-# agv_runtime: what vehicle software links. Eigen only (ONNX protobuf joins in
-# the inference issue); no OpenCV, YAML or DDS here.
+# agv_runtime: what vehicle software links. Eigen and ONNX protobuf only; no
+# OpenCV, YAML or DDS here.
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
+
 add_library(agv_runtime
   src/status.cpp
   src/geometry.cpp
@@ -9,12 +12,18 @@ add_library(agv_runtime
   src/state_spec.cpp
   src/state_builder.cpp
   src/action.cpp
+  src/onnx_model.cpp
+  src/onnx_session.cpp
+  src/tensor_file.cpp
 )
 add_library(agv::runtime ALIAS agv_runtime)
 target_include_directories(agv_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(agv_runtime PUBLIC Eigen3::Eigen)
+target_link_libraries(agv_runtime PUBLIC Eigen3::Eigen PRIVATE onnx_proto protobuf::libprotobuf)
+# Lets tests forbid Eigen heap allocation around real-time calls
+# (Eigen::internal::set_is_malloc_allowed); the check costs nothing otherwise.
+target_compile_definitions(agv_runtime PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 # -fopenmp-simd: honour `#pragma omp simd` in the hot loops (no OpenMP runtime).
 # -fno-trapping-math: nothing here installs floating-point trap handlers, and
 # without it GCC will not if-convert the branch-free selects in those loops.

@@ -13,6 +13,12 @@ add_executable(agv_runtime_tests
 target_link_libraries(agv_runtime_tests PRIVATE agv_runtime GTest::gtest_main)
 gtest_discover_tests(agv_runtime_tests)
 
+add_executable(agv_onnx_tests
+  onnx/conformance_test.cpp
+)
+target_link_libraries(agv_onnx_tests PRIVATE agv_runtime GTest::gtest_main)
+gtest_discover_tests(agv_onnx_tests)
+
 if(AGV_BUILD_TRAINER)
   add_executable(agv_sim_tests
     sim/scenario_test.cpp

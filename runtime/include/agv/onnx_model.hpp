@@ -1,0 +1,87 @@
+#pragma once
+// A lean ONNX inference engine for small dense networks (the actor).
+//
+// CompiledModel: loaded from a file or bytes with libonnx's protobuf classes,
+// validated, and compiled once into a plan (Eigen matrices, buffer layout).
+// It is immutable and shared between threads. Session: one per thread, owns
+// the buffers; run() on caller-owned spans allocates nothing.
+//
+// Supported: IR versions 3..8, default-domain opsets 6..17, float32 tensors of
+// static shape, and the operators Gemm, MatMul (2-D), Add (broadcast), Relu,
+// LeakyRelu, Tanh, Sigmoid, Clip, Constant, Identity, Flatten, Concat,
+// Transpose. Everything else is refused with a status naming the node.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "agv/status.hpp"
+
+namespace agv {
+
+namespace onnx_rt {
+struct Plan;  // the compiled plan (private)
+}
+
+struct TensorInfo {
+  std::string name;
+  std::vector<std::int64_t> shape;
+  std::int64_t size() const;
+};
+
+struct LoadOptions {
+  std::size_t max_model_bytes = 256u << 20;        // larger files are refused unread
+  std::int64_t max_tensor_elements = 1 << 24;      // per tensor
+  std::int64_t max_total_elements = 1 << 26;       // all buffers together
+  int max_nodes = 10000;
+  std::int64_t symbolic_dim = 1;                   // value bound to named dims such as a batch "N"
+};
+
+class CompiledModel {
+ public:
+  static constexpr int kMinIrVersion = 3, kMaxIrVersion = 8;
+  static constexpr int kMinOpset = 6, kMaxOpset = 17;
+
+  static Result<std::shared_ptr<const CompiledModel>> load_file(const std::string& path, const LoadOptions& opts = {});
+  static Result<std::shared_ptr<const CompiledModel>> load_bytes(std::span<const std::uint8_t> bytes,
+                                                                 const LoadOptions& opts = {});
+  ~CompiledModel();
+
+  const std::vector<TensorInfo>& inputs() const;
+  const std::vector<TensorInfo>& outputs() const;
+  // Operator types in graph order, with repeats (e.g. Gemm, Relu, Gemm, Tanh).
+  const std::vector<std::string>& operators() const;
+  std::int64_t parameter_count() const;  // elements of all initializers and constants
+  const std::map<std::string, std::string>& metadata() const;  // metadata_props
+  std::int64_t ir_version() const;
+  std::int64_t opset() const;
+  const onnx_rt::Plan& plan() const { return *plan_; }
+
+ private:
+  explicit CompiledModel(std::unique_ptr<onnx_rt::Plan> plan);
+  std::unique_ptr<onnx_rt::Plan> plan_;
+};
+
+class Session {
+ public:
+  explicit Session(std::shared_ptr<const CompiledModel> model);
+  ~Session();
+  Session(Session&&) noexcept;
+  Session& operator=(Session&&) noexcept;
+
+  const CompiledModel& model() const { return *model_; }
+  // One span per graph input / output, in graph order, each of exactly the
+  // tensor's size. Allocates nothing.
+  Status run(std::span<const std::span<const float>> inputs, std::span<const std::span<float>> outputs);
+  // The single-input, single-output case (the actor).
+  Status run(std::span<const float> input, std::span<float> output);
+
+ private:
+  std::shared_ptr<const CompiledModel> model_;
+  std::vector<float> arena_;
+  std::vector<float*> values_;  // per value: where its data lives during a run
+};
+
+}  // namespace agv
