@@ -24,6 +24,8 @@ if(AGV_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
 
 add_subdirectory(runtime)
 if(AGV_BUILD_TRAINER)

@@ -1,8 +1,5 @@
 # agv_runtime: what vehicle software links. Eigen and ONNX protobuf only; no
 # OpenCV, YAML or DDS here.
-find_package(Protobuf REQUIRED)
-find_package(ONNX REQUIRED)
-
 add_library(agv_runtime
   src/status.cpp
   src/geometry.cpp

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 include(GoogleTest)
 
 add_executable(agv_runtime_tests
@@ -13,11 +14,16 @@ add_executable(agv_runtime_tests
 target_link_libraries(agv_runtime_tests PRIVATE agv_runtime GTest::gtest_main)
 gtest_discover_tests(agv_runtime_tests)
 
-add_executable(agv_onnx_tests
-  onnx/conformance_test.cpp
-)
-target_link_libraries(agv_onnx_tests PRIVATE agv_runtime GTest::gtest_main)
-gtest_discover_tests(agv_onnx_tests)
+if(AGV_BUILD_TRAINER)
+  # The engine on exported and on broken models (uses the trainer's exporter).
+  add_executable(agv_onnx_tests
+    onnx/conformance_test.cpp
+    onnx/model_test.cpp
+    runtime/alloc_counter.cpp
+  )
+  target_link_libraries(agv_onnx_tests PRIVATE agv_runtime agv_export onnx_proto GTest::gtest_main Threads::Threads)
+  gtest_discover_tests(agv_onnx_tests)
+endif()
 
 if(AGV_BUILD_TRAINER)
   add_executable(agv_sim_tests

@@ -1,0 +1,36 @@
+#pragma once
+// Writes a dense network (an MLP of Gemm + activation layers) as a real ONNX
+// model: opset 13, initializers in raw_data, Gemm with transB = 1 (the
+// PyTorch layout, B = W of shape out x in), metadata_props for the model card.
+// Readable by onnx.checker and any ONNX runtime.
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "agv/status.hpp"
+
+namespace agv::exporter {
+
+enum class Activation { none, relu, tanh, sigmoid, leaky_relu };
+
+struct DenseLayer {
+  Eigen::MatrixXf weight;  // out x in
+  Eigen::VectorXf bias;    // out
+  Activation activation = Activation::relu;
+};
+
+struct MlpModel {
+  std::vector<DenseLayer> layers;
+  std::string input_name = "state";
+  std::string output_name = "action";
+  std::string graph_name = "agv_actor";
+  std::map<std::string, std::string> metadata;
+  int opset = 13;
+};
+
+// Serialized ModelProto bytes, or a status when the layers do not chain.
+Result<std::string> mlp_to_onnx(const MlpModel& model);
+Status write_file_atomic(const std::string& path, const std::string& bytes);
+
+}  // namespace agv::exporter
