@@ -12,6 +12,9 @@ add_library(agv_runtime
   src/onnx_model.cpp
   src/onnx_session.cpp
   src/tensor_file.cpp
+  src/model_contract.cpp
+  src/safety_shield.cpp
+  src/planner.cpp
 )
 add_library(agv::runtime ALIAS agv_runtime)
 target_include_directories(agv_runtime PUBLIC

@@ -19,6 +19,7 @@ if(AGV_BUILD_TRAINER)
   add_executable(agv_onnx_tests
     onnx/conformance_test.cpp
     onnx/model_test.cpp
+    runtime/planner_test.cpp
     runtime/alloc_counter.cpp
   )
   target_link_libraries(agv_onnx_tests PRIVATE agv_runtime agv_export onnx_proto GTest::gtest_main Threads::Threads)

@@ -23,7 +23,7 @@ target_link_libraries(agv_sim PUBLIC agv_runtime yaml-cpp ${CHOLMOD_LIBRARY})
 target_compile_options(agv_sim PRIVATE $<$<CONFIG:Release>:-O3>)
 
 # Writing ONNX models (the trainer's export; also used by tests and benchmarks).
-add_library(agv_export export/mlp_onnx.cpp)
+add_library(agv_export export/mlp_onnx.cpp export/actor_export.cpp)
 target_include_directories(agv_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(agv_export PUBLIC agv_runtime Eigen3::Eigen PRIVATE onnx_proto protobuf::libprotobuf)
 

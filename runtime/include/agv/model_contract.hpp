@@ -1,0 +1,39 @@
+#pragma once
+// What a model file must carry in its metadata_props so that a vehicle can
+// trust it drives with the state and action it was trained on, and the
+// checks that enforce it. The trainer writes these keys; the planner and the
+// DDS subscriber read them.
+#include <string>
+#include <vector>
+
+#include "agv/action.hpp"
+#include "agv/onnx_model.hpp"
+#include "agv/state_spec.hpp"
+
+namespace agv {
+
+namespace metadata_keys {
+inline constexpr const char* state_spec_hash = "agv.state_spec_hash";  // hash_to_hex(StateSpec::hash())
+inline constexpr const char* state_spec = "agv.state_spec";            // StateSpec::describe(), informational
+inline constexpr const char* tentacles = "agv.tentacles";              // describe_tentacles(spec.tentacles)
+inline constexpr const char* action_decode = "agv.action_decode";      // ActionDecodeConfig::describe()
+inline constexpr const char* model_version = "agv.model_version";      // decimal, increasing
+inline constexpr const char* training_step = "agv.training_step";      // decimal
+inline constexpr const char* golden_input = "agv.golden_input";        // comma-separated floats
+inline constexpr const char* golden_output = "agv.golden_output";      // the model's output for it
+}  // namespace metadata_keys
+
+std::string describe_tentacles(const TentacleFamily& f);
+std::string format_floats(std::span<const float> values);
+Result<std::vector<float>> parse_floats(const std::string& text);
+
+// Refuses a model whose input/output sizes, state-spec hash, tentacle
+// configuration or action decode do not match ours (mismatch), or that lacks
+// the metadata to tell (invalid_argument).
+Status check_model_contract(const CompiledModel& model, const StateSpec& spec, const ActionDecodeConfig& action);
+
+// Runs the golden input stored in the metadata and compares with the golden
+// output (|a - b| <= tolerance). A model without the pair fails.
+Status run_golden_self_test(const std::shared_ptr<const CompiledModel>& model, double tolerance = 1e-5);
+
+}  // namespace agv

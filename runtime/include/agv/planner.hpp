@@ -1,0 +1,72 @@
+#pragma once
+// agv::Planner: the vehicle API. State spec + compiled actor + action decode
+// + safety shield. One planner per control thread; decide() allocates
+// nothing, takes microseconds, and never throws.
+//
+//   auto model = agv::CompiledModel::load_file("models/agv_actor.onnx");
+//   auto planner = agv::Planner::create(*model, agv::PlannerConfig{});
+//   agv::Decision d = planner->decide(scan, pose, path);   // every 0.1 s
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "agv/action.hpp"
+#include "agv/global_path.hpp"
+#include "agv/onnx_model.hpp"
+#include "agv/safety_shield.hpp"
+#include "agv/state_builder.hpp"
+
+namespace agv {
+
+struct PlannerConfig {
+  StateSpec spec;
+  ActionDecodeConfig action;
+  ShieldConfig shield;
+  bool require_golden_self_test = true;  // refuse models whose stored golden pair does not reproduce
+};
+
+struct DecisionTimings {
+  double state_us = 0, forward_us = 0, shield_us = 0, total_us = 0;
+};
+
+struct Decision {
+  Status status;            // not ok: bad input; the command is then a stop
+  int tentacle = 0;         // index in the action's family
+  double curvature = 0.0;   // [1/m]
+  double speed = 0.0;       // [m/s]; 0 = stop
+  bool stop = true;
+  bool shield_intervened = false;
+  Action action;            // what the actor chose, before the shield
+  DecisionTimings timings;
+};
+
+class Planner {
+ public:
+  // Refuses (mismatch / invalid_argument) a model whose contract metadata or
+  // sizes differ from `cfg`, or whose golden self-test fails.
+  static Result<Planner> create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg = {});
+
+  const PlannerConfig& config() const { return cfg_; }
+  const CompiledModel& model() const { return session_.model(); }
+  // Reserves room for this path's edges so that decide() never allocates.
+  void prepare(const GlobalPath& path) { builder_.prepare(path); }
+
+  // `speed` defaults to the last commanded speed; `goal_s` caps p_target
+  // (default: the path end).
+  Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path);
+  Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed, double goal_s);
+
+  const StateBuilder& state_builder() const { return builder_; }
+  std::span<const float> last_state() const { return state_; }
+
+ private:
+  Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg);
+
+  PlannerConfig cfg_;
+  Session session_;
+  StateBuilder builder_;
+  std::vector<float> state_, output_;
+  double last_speed_ = 0.0;
+};
+
+}  // namespace agv

@@ -1,0 +1,35 @@
+#pragma once
+// The safety shield (after Nav2's collision monitor): checked after the actor
+// and before a command leaves the planner. If the chosen tentacle's
+// collision zone D_s meets an obstacle or an edge within braking distance,
+// take the nearest tentacle by curvature whose D_s is fully clear, else the
+// nearest that is clear for the braking distance, else stop.
+#include "agv/action.hpp"
+#include "agv/state_builder.hpp"
+
+namespace agv {
+
+struct ShieldConfig {
+  bool enabled = true;
+  double max_deceleration = 0.5;  // [m/s^2]
+  double latency = 0.1;           // [s]: one control period before braking starts
+  double body_front = 0.3;        // [m] from o to the front face (L_r / 2)
+  double margin = 0.1;            // [m]
+
+  // Free D_s length needed to stop in time from speed v.
+  double braking_distance(double v) const {
+    return body_front + margin + v * latency + v * v / (2.0 * max_deceleration);
+  }
+};
+
+struct ShieldResult {
+  bool intervened = false;
+  int k = 0;               // the tentacle taken (of the action's family)
+  double curvature = 0.0;
+  double speed = 0.0;      // 0 when it stops
+};
+
+// `builder` holds the last scan and nearby edges (StateBuilder::build ran).
+ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action);
+
+}  // namespace agv

@@ -1,0 +1,62 @@
+#include "agv/planner.hpp"
+
+#include <chrono>
+
+#include "agv/model_contract.hpp"
+
+namespace agv {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double micros(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
+
+}  // namespace
+
+Result<Planner> Planner::create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg) {
+  if (!model) return Status{StatusCode::invalid_argument, "planner: no model"};
+  if (Status s = cfg.spec.validate(); !s.ok()) return s;
+  if (Status s = cfg.action.validate(); !s.ok()) return s;
+  if (Status s = check_model_contract(*model, cfg.spec, cfg.action); !s.ok()) return s;
+  if (cfg.require_golden_self_test)
+    if (Status s = run_golden_self_test(model); !s.ok()) return s;
+  return Planner(std::move(model), cfg);
+}
+
+Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg)
+    : cfg_(cfg), session_(std::move(model)), builder_(cfg.spec), state_(cfg.spec.size()), output_(cfg.action.size()) {}
+
+Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path) {
+  return decide(scan, pose, path, last_speed_, -1.0);
+}
+
+Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed,
+                         double goal_s) {
+  Decision d;
+  const Clock::time_point t0 = Clock::now();
+  d.status = builder_.build({scan, pose, speed, &path, goal_s}, state_);
+  const Clock::time_point t1 = Clock::now();
+  if (!d.status.ok()) {  // bad input: a stop, with the reason
+    last_speed_ = 0.0;
+    d.timings.state_us = d.timings.total_us = micros(t0, t1);
+    return d;
+  }
+  d.status = session_.run(state_, output_);
+  const Clock::time_point t2 = Clock::now();
+  if (!d.status.ok()) {
+    last_speed_ = 0.0;
+    return d;
+  }
+  d.action = decode_action(output_, cfg_.action);
+  const ShieldResult s = apply_shield(cfg_.shield, builder_, d.action);
+  const Clock::time_point t3 = Clock::now();
+  d.tentacle = s.k;
+  d.curvature = s.curvature;
+  d.speed = s.speed;
+  d.stop = s.speed == 0.0;
+  d.shield_intervened = s.intervened;
+  d.timings = {micros(t0, t1), micros(t1, t2), micros(t2, t3), micros(t0, t3)};
+  last_speed_ = d.speed;
+  return d;
+}
+
+}  // namespace agv

@@ -1,0 +1,202 @@
+#include "agv/planner.hpp"
+
+#include <gtest/gtest.h>
+#include <onnx/onnx_pb.h>
+
+#include <cmath>
+#include <limits>
+
+#include "agv/model_contract.hpp"
+#include "alloc_counter.hpp"
+#include "export/actor_export.hpp"
+
+namespace agv {
+namespace {
+
+std::span<const std::uint8_t> as_bytes(const std::string& s) {
+  return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
+}
+
+// An actor that always outputs `action` (one linear layer, zero weights).
+exporter::ActorExport constant_actor(const PlannerConfig& cfg, std::vector<float> action) {
+  exporter::ActorExport a;
+  a.spec = cfg.spec;
+  a.action = cfg.action;
+  exporter::DenseLayer L;
+  L.weight = Eigen::MatrixXf::Zero(cfg.action.size(), cfg.spec.size());
+  L.bias = Eigen::Map<Eigen::VectorXf>(action.data(), static_cast<Eigen::Index>(action.size()));
+  L.activation = exporter::Activation::none;
+  a.layers = {L};
+  return a;
+}
+
+std::shared_ptr<const CompiledModel> compile(const exporter::ActorExport& a) {
+  auto bytes = exporter::export_actor(a);
+  EXPECT_TRUE(bytes.ok()) << bytes.status().to_string();
+  auto m = CompiledModel::load_bytes(as_bytes(*bytes));
+  EXPECT_TRUE(m.ok()) << m.status().to_string();
+  return *m;
+}
+
+std::vector<float> straight_ahead(const PlannerConfig& cfg, int k = -1) {
+  std::vector<float> out(cfg.action.size());
+  const TentacleFamily fam{0.5 * (cfg.action.r_min_lo + cfg.action.r_min_hi), 0.5 * (cfg.action.rho_lo + cfg.action.rho_hi),
+                           cfg.action.n_choices.front()};
+  encode_action(fam, k < 0 ? fam.middle() : k, false, cfg.action, out);
+  return out;
+}
+
+GlobalPath straight_path() {
+  const std::vector<Vec2> pts{{0, 0}, {20, 0}};
+  return *GlobalPath::create(pts, 2.0);
+}
+
+// Ranges of the default laser at `pose` seeing only the given circles.
+std::vector<float> scan_of(const PlannerConfig& cfg, const Pose2& pose, const std::vector<Circle>& circles) {
+  const LaserConfig& l = cfg.spec.laser;
+  std::vector<float> r(l.beams, std::numeric_limits<float>::infinity());
+  const Vec2 origin = to_world(pose, l.mount);
+  for (int i = 0; i < l.beams; ++i) {
+    const double a = pose.theta + l.angle(i);
+    for (const Circle& c : circles)
+      if (auto t = ray_circle(origin, {std::cos(a), std::sin(a)}, c); t && *t < r[i]) r[i] = static_cast<float>(*t);
+  }
+  return r;
+}
+
+TEST(Planner, DrivesTheActorsChoiceWhenClear) {
+  const PlannerConfig cfg;
+  auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg, 5))), cfg);
+  ASSERT_TRUE(planner.ok()) << planner.status().to_string();
+  const GlobalPath path = straight_path();
+  const auto scan = scan_of(cfg, {2, 0, 0}, {});
+  const Decision d = planner->decide(scan, {2, 0, 0}, path, 0.5, -1);
+  ASSERT_TRUE(d.status.ok()) << d.status.to_string();
+  EXPECT_EQ(d.tentacle, 5);
+  EXPECT_FALSE(d.shield_intervened);
+  EXPECT_FALSE(d.stop);
+  EXPECT_DOUBLE_EQ(d.speed, cfg.action.speed);
+  EXPECT_NEAR(d.curvature, d.action.family.curvature(5), 1e-12);
+  EXPECT_GT(d.curvature, 0.0);  // k < middle is a left turn
+  EXPECT_GT(d.timings.total_us, 0.0);
+}
+
+TEST(Planner, ShieldSwervesToTheNearestClearTentacle) {
+  const PlannerConfig cfg;
+  auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+  ASSERT_TRUE(planner.ok());
+  const GlobalPath path = straight_path();
+  // A thin post 0.64 m ahead of o, 0.2 m left: straight
+  // is blocked within the braking distance (0.7 m at 0.5 m/s).
+  const Pose2 pose{2, 0, 0};
+  ASSERT_NEAR(cfg.shield.braking_distance(0.5), 0.7, 1e-12);
+  const auto scan = scan_of(cfg, pose, {{{2.69, 0.2}, 0.05}});  // a thin post
+  const Decision d = planner->decide(scan, pose, path, 0.5, -1);
+  ASSERT_TRUE(d.status.ok());
+  EXPECT_EQ(d.action.k, d.action.family.middle());
+  EXPECT_TRUE(d.shield_intervened);
+  EXPECT_FALSE(d.stop);
+  EXPECT_NE(d.tentacle, d.action.k);
+  // What it took is clear, and nothing nearer in curvature is.
+  const StateBuilder& b = planner->state_builder();
+  EXPECT_EQ(b.free_lengths_for(d.curvature).collision, cfg.spec.zones.collision.length);
+  for (int k = 0; k < d.action.family.n; ++k) {
+    const double kappa = d.action.family.curvature(k);
+    if (std::abs(kappa) < std::abs(d.curvature) - 1e-12) {
+      EXPECT_LT(b.free_lengths_for(kappa).collision, cfg.spec.zones.collision.length) << k;
+    }
+  }
+  EXPECT_LT(d.curvature, 0.0);  // the obstacle is left of centre: swerve right
+}
+
+TEST(Planner, ShieldStopsWhenNothingIsClear) {
+  const PlannerConfig cfg;
+  auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+  const GlobalPath path = straight_path();
+  const Pose2 pose{2, 0, 0};
+  const auto scan = scan_of(cfg, pose, {{{2.75, 0.0}, 0.3}});  // right in front of the body
+  const Decision d = planner->decide(scan, pose, path, 0.5, -1);
+  EXPECT_TRUE(d.shield_intervened);
+  EXPECT_TRUE(d.stop);
+  EXPECT_EQ(d.speed, 0.0);
+}
+
+TEST(Planner, NanScanIsUnknownAndStopsNeverPropagates) {
+  const PlannerConfig cfg;
+  auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+  const GlobalPath path = straight_path();
+  std::vector<float> scan(cfg.spec.laser.beams, std::numeric_limits<float>::quiet_NaN());
+  const Decision d = planner->decide(scan, {2, 0, 0}, path, 0.5, -1);
+  ASSERT_TRUE(d.status.ok());
+  EXPECT_TRUE(d.stop);
+  for (float v : planner->last_state()) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_TRUE(std::isfinite(d.curvature));
+}
+
+TEST(Planner, BadInputIsAStopWithAReason) {
+  const PlannerConfig cfg;
+  auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+  const GlobalPath path = straight_path();
+  std::vector<float> short_scan(10, 1.0f);
+  const Decision d = planner->decide(short_scan, {2, 0, 0}, path);
+  EXPECT_FALSE(d.status.ok());
+  EXPECT_TRUE(d.stop);
+  EXPECT_EQ(d.speed, 0.0);
+  const auto scan = scan_of(cfg, {2, 0, 0}, {});
+  EXPECT_FALSE(planner->decide(scan, {NAN, 0, 0}, path).status.ok());
+}
+
+TEST(Planner, DecideAllocatesNothing) {
+  const PlannerConfig cfg;
+  auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+  const GlobalPath path = straight_path();
+  planner->prepare(path);
+  const Pose2 pose{2, 0, 0};
+  const auto scan = scan_of(cfg, pose, {{{2.8, 0.1}, 0.15}});  // the shield works too
+  (void)planner->decide(scan, pose, path);
+  const std::size_t before = test::allocations();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 200; ++i) (void)planner->decide(scan, {2.0 + 0.001 * i, 0.01, 0.0}, path);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(test::allocations() - before, 0u);
+}
+
+// --- refusing models ------------------------------------------------------------
+
+std::shared_ptr<const CompiledModel> with_metadata(const exporter::ActorExport& a, const std::string& key, const std::string& value) {
+  onnx::ModelProto p;
+  EXPECT_TRUE(p.ParseFromString(*exporter::export_actor(a)));
+  for (auto& m : *p.mutable_metadata_props())
+    if (m.key() == key) m.set_value(value);
+  std::string bytes;
+  p.SerializeToString(&bytes);
+  return *CompiledModel::load_bytes(as_bytes(bytes));
+}
+
+TEST(Planner, RefusesModelsThatDoNotMatch) {
+  const PlannerConfig cfg;
+  const auto a = constant_actor(cfg, straight_ahead(cfg));
+  auto wrong_hash = Planner::create(with_metadata(a, metadata_keys::state_spec_hash, "0x0000000000000001"), cfg);
+  EXPECT_EQ(wrong_hash.status().code(), StatusCode::mismatch);
+  EXPECT_NE(wrong_hash.status().message().find("agv.state_spec_hash"), std::string::npos);
+  auto wrong_fan = Planner::create(with_metadata(a, metadata_keys::tentacles, "r_min=0.5;rho=1.6;n=9"), cfg);
+  EXPECT_EQ(wrong_fan.status().code(), StatusCode::mismatch);
+  auto wrong_golden = Planner::create(with_metadata(a, metadata_keys::golden_output, "0.5,0.5,0.5,0.5"), cfg);
+  EXPECT_EQ(wrong_golden.status().code(), StatusCode::mismatch);
+  EXPECT_NE(wrong_golden.status().message().find("golden"), std::string::npos);
+  // Another vehicle configuration: a different spec.
+  PlannerConfig other = cfg;
+  other.spec.sectors = 16;
+  EXPECT_FALSE(Planner::create(compile(a), other).ok());
+  // A plain MLP without the contract.
+  exporter::MlpModel plain;
+  plain.layers = a.layers;
+  auto bare = CompiledModel::load_bytes(as_bytes(*exporter::mlp_to_onnx(plain)));
+  auto refused = Planner::create(*bare, cfg);
+  EXPECT_EQ(refused.status().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.status().message().find("lacks"), std::string::npos);
+  EXPECT_FALSE(Planner::create(nullptr, cfg).ok());
+}
+
+}  // namespace
+}  // namespace agv
