@@ -16,8 +16,21 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 option(AGV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(AGV_BUILD_TRAINER "Build the trainer and the agv command" ON)
 option(AGV_BUILD_TESTS "Build the tests" ON)
+# AVX2 + FMA code (-march=haswell) when the building CPU has them: the vehicle
+# or trainer machine builds its own binaries. (-march=native was measured
+# slower on AVX-512 Xeons: wider vectors do not pay for 64-256 wide layers.)
+# Turn off to build one binary for CPUs without AVX2.
+option(AGV_AVX2 "Compile for AVX2 + FMA when the build machine has them" ON)
 
 add_compile_options(-Wall -Wextra)
+if(AGV_AVX2)
+  include(CheckCXXSourceRuns)
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+                        AGV_CPU_HAS_AVX2)
+  if(AGV_CPU_HAS_AVX2)
+    add_compile_options(-march=haswell)
+  endif()
+endif()
 if(AGV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

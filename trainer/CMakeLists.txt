@@ -37,8 +37,12 @@ add_executable(agv
   cli/json_out.cpp
   cli/sim_command.cpp
   cli/bench_command.cpp
+  cli/onnx_command.cpp
   bench/sim_bench.cpp
+  bench/runtime_bench.cpp
+  bench/alloc_counter.cpp
 )
-target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-target_link_libraries(agv PRIVATE agv_sim agv_viz CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
+target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
+                                       AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(agv PRIVATE agv_sim agv_viz agv_export CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)

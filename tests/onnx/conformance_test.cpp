@@ -45,6 +45,8 @@ std::vector<Case> cases() {
   return out;
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.suite << "/" << c.name; }
+
 class Conformance : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Conformance, MatchesTheReferenceOutputs) {

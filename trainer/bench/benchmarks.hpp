@@ -4,5 +4,6 @@
 namespace agv::bench {
 
 void register_sim_benchmarks();
+void register_runtime_benchmarks();
 
 }  // namespace agv::bench

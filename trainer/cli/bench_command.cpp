@@ -18,10 +18,11 @@ struct BenchArgs {
 };
 
 int run_bench(const BenchArgs& a) {
-  static const std::map<std::string, void (*)()> targets = {{"sim", bench::register_sim_benchmarks}};
+  static const std::map<std::string, void (*)()> targets = {{"sim", bench::register_sim_benchmarks},
+                                                                   {"runtime", bench::register_runtime_benchmarks}};
   const auto it = targets.find(a.target);
   if (it == targets.end()) {
-    std::fprintf(stderr, "agv bench: unknown target '%s' (known: sim)\n", a.target.c_str());
+    std::fprintf(stderr, "agv bench: unknown target '%s' (known: sim, runtime)\n", a.target.c_str());
     return 2;
   }
   it->second();
@@ -42,8 +43,8 @@ int run_bench(const BenchArgs& a) {
 
 Runner add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* sub = app.add_subcommand("bench", "Run a benchmark suite (Google Benchmark): sim");
-  sub->add_option("target", args->target, "What to measure: sim")->required();
+  CLI::App* sub = app.add_subcommand("bench", "Run a benchmark suite (Google Benchmark): sim, runtime");
+  sub->add_option("target", args->target, "What to measure: sim | runtime")->required();
   sub->add_flag("--json", args->json, "Print Google Benchmark's JSON");
   sub->add_option("--min-time", args->min_time, "Minimum seconds per benchmark")->check(CLI::Range(0.01, 600.0));
   sub->add_option("--benchmark-args", args->extra, "Extra Google Benchmark flags, e.g. --benchmark_filter=step");

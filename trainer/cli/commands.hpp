@@ -11,5 +11,6 @@ using Runner = std::function<int()>;
 
 Runner add_sim_command(CLI::App& app);
 Runner add_bench_command(CLI::App& app);
+Runner add_onnx_command(CLI::App& app);
 
 }  // namespace agv::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   };
   add(agv::cli::add_sim_command);
   add(agv::cli::add_bench_command);
+  add(agv::cli::add_onnx_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

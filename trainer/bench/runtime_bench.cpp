@@ -1,0 +1,118 @@
+// The runtime's latency: the actor forward pass through the ONNX engine next
+// to a hand-written Eigen mat-vec chain of the same shape, and a full
+// Planner::decide() from a 360-beam scan.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <random>
+
+#include "agv/planner.hpp"
+#include "bench/benchmarks.hpp"
+#include "bench/latency.hpp"
+#include "eval/episode.hpp"
+#include "export/actor_export.hpp"
+#include "sim/environment.hpp"
+#include "sim/scenario.hpp"
+
+namespace agv::bench {
+namespace {
+
+std::vector<exporter::DenseLayer> random_layers(const std::vector<int>& sizes, std::uint32_t seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<float> n(0.0f, 0.2f);
+  std::vector<exporter::DenseLayer> layers;
+  for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+    exporter::DenseLayer L;
+    L.weight = Eigen::MatrixXf::NullaryExpr(sizes[i + 1], sizes[i], [&] { return n(gen); });
+    L.bias = Eigen::VectorXf::NullaryExpr(sizes[i + 1], [&] { return n(gen); });
+    L.activation = i + 2 == sizes.size() ? exporter::Activation::tanh : exporter::Activation::relu;
+    layers.push_back(std::move(L));
+  }
+  return layers;
+}
+
+std::shared_ptr<const CompiledModel> compile(const std::string& bytes) {
+  auto m = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+  if (!m.ok()) throw std::runtime_error(m.status().to_string());
+  return *m;
+}
+
+void BM_Forward(benchmark::State& state, std::vector<int> sizes) {
+  exporter::MlpModel m;
+  m.layers = random_layers(sizes, 1);
+  Session session(compile(*exporter::mlp_to_onnx(m)));
+  std::vector<float> x(sizes.front(), 0.25f), y(sizes.back());
+  measure_latency(state, [&] {
+    (void)session.run(x, y);
+    benchmark::DoNotOptimize(y.data());
+  });
+}
+
+// The baseline: what one would write by hand with Eigen for the same MLP.
+void BM_EigenBaseline(benchmark::State& state, std::vector<int> sizes) {
+  const auto layers = random_layers(sizes, 1);
+  Eigen::VectorXf x = Eigen::VectorXf::Constant(sizes.front(), 0.25f);
+  Eigen::VectorXf h1(sizes[1]), h2(sizes[2]), y(sizes[3]);
+  measure_latency(state, [&] {
+    h1.noalias() = layers[0].weight * x;
+    h1 = (h1 + layers[0].bias).cwiseMax(0.0f);
+    h2.noalias() = layers[1].weight * h1;
+    h2 = (h2 + layers[1].bias).cwiseMax(0.0f);
+    y.noalias() = layers[2].weight * h2;
+    y = (y + layers[2].bias).array().tanh().matrix();
+    benchmark::DoNotOptimize(y.data());
+  });
+}
+
+// decide() on the paper's straight scenario, from the AGV's start, with the
+// shipped model when it is there and a random actor of the default shape
+// otherwise.
+void BM_Decide(benchmark::State& state) {
+  const PlannerConfig cfg;
+  std::shared_ptr<const CompiledModel> model;
+  const std::string shipped = std::string(AGV_SOURCE_DIR) + "/models/agv_actor.onnx";
+  if (std::filesystem::exists(shipped)) {
+    auto m = CompiledModel::load_file(shipped);
+    if (m.ok()) model = *m;
+  }
+  if (!model) {
+    exporter::ActorExport a;
+    a.spec = cfg.spec;
+    a.action = cfg.action;
+    a.layers = random_layers({cfg.spec.size(), 128, 128, cfg.action.size()}, 2);
+    model = compile(*exporter::export_actor(a));
+  }
+  auto planner = Planner::create(model, cfg);
+  if (!planner.ok()) {
+    state.SkipWithError(planner.status().to_string().c_str());
+    return;
+  }
+  auto sc = sim::load_scenario(std::string(AGV_SOURCE_DIR) + "/trainer/scenarios/paper-straight.yaml");
+  auto env = sim::Environment::create(*sc, {});
+  env->step(0.0, 0.5);
+  std::vector<float> scan(cfg.spec.laser.beams);
+  for (int i = 0; i < 30; ++i) env->step(0.0, 0.5);  // 1.5 m in: the first obstacle is in view
+  env->scan(scan);
+  planner->prepare(env->path());
+  Decision d;
+  measure_latency(state, [&] {
+    d = planner->decide(scan, env->pose(), env->path(), 0.5, env->goal_s());
+    benchmark::DoNotOptimize(d.curvature);
+  });
+  state.counters["shield_intervened"] = d.shield_intervened;
+  state.counters["state_us"] = d.timings.state_us;
+  state.counters["forward_us"] = d.timings.forward_us;
+}
+
+}  // namespace
+
+void register_runtime_benchmarks() {
+  for (const std::vector<int>& s : {std::vector<int>{48, 64, 64, 4}, {48, 128, 128, 4}, {64, 256, 256, 4}}) {
+    const std::string shape = std::to_string(s[0]) + "-" + std::to_string(s[1]) + "-" + std::to_string(s[2]) + "-" + std::to_string(s[3]);
+    benchmark::RegisterBenchmark(("forward/" + shape).c_str(), BM_Forward, s);
+    benchmark::RegisterBenchmark(("eigen_baseline/" + shape).c_str(), BM_EigenBaseline, s);
+  }
+  benchmark::RegisterBenchmark("decide/360", BM_Decide);
+}
+
+}  // namespace agv::bench
