@@ -29,3 +29,17 @@ target_compile_definitions(agv_runtime PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 # without it GCC will not if-convert the branch-free selects in those loops.
 # Neither flag changes a computed value.
 target_compile_options(agv_runtime PRIVATE -fopenmp-simd -fno-trapping-math $<$<CONFIG:Release>:-O3>)
+
+# Installed and exported as a CMake package: find_package(agv_runtime), target agv::runtime.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(agv_runtime PROPERTIES EXPORT_NAME runtime)
+install(TARGETS agv_runtime EXPORT agv_runtimeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/agv DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT agv_runtimeTargets NAMESPACE agv:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/agv_runtime)
+configure_package_config_file(cmake/agv_runtimeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/agv_runtimeConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/agv_runtime)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/agv_runtimeConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/agv_runtimeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/agv_runtimeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/agv_runtime)
