@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -89,8 +90,58 @@ TEST(AgvSim, RandomScenarioIsSeeded) {
   EXPECT_NE(a.out, c.out);
 }
 
+const std::string kNode = "/usr/share/libonnx-testdata/data/node/";
+
+TEST(AgvOnnx, CheckDescribesAValidModelAndRefusesOthers) {
+  const CommandResult ok = agv("onnx check " + kNode + "test_gemm_default_matrix_bias/model.onnx --json");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto j = nlohmann::json::parse(ok.out);
+  EXPECT_EQ(j["inputs"].size(), 3u);
+  EXPECT_EQ(j["outputs"][0]["shape"], nlohmann::json::parse("[3, 4]"));
+  EXPECT_EQ(j["operators"], nlohmann::json::parse("[\"Gemm\"]"));
+  const CommandResult text = agv("onnx check " + kNode + "test_relu/model.onnx");
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("operators: Relu"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("parameters: 0"), std::string::npos) << text.out;
+  const CommandResult bad = agv("onnx check /etc/hostname");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("not an ONNX model"), std::string::npos) << bad.err;
+  const CommandResult unsupported = agv("onnx check /usr/share/libonnx-testdata/data/pytorch-converted/test_Conv2d/model.onnx");
+  EXPECT_EQ(unsupported.exit_code, 2);
+  EXPECT_NE(unsupported.err.find("unsupported operator 'Conv'"), std::string::npos) << unsupported.err;
+}
+
+TEST(AgvOnnx, RunComparesWithExpectedOutputs) {
+  const std::string d = kNode + "test_gemm_transposeB/";
+  const std::string ins = " --input " + d + "test_data_set_0/input_0.pb --input " + d + "test_data_set_0/input_1.pb --input " + d +
+                          "test_data_set_0/input_2.pb";
+  const CommandResult ok = agv("onnx run " + d + "model.onnx" + ins + " --expect " + d + "test_data_set_0/output_0.pb --json");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto j = nlohmann::json::parse(ok.out);
+  EXPECT_TRUE(j["match"].get<bool>());
+  EXPECT_EQ(j["outputs"][0]["data"].size(), 12u);
+  // Another case's expected output does not match: exit 1.
+  const std::string other = kNode + "test_gemm_beta/test_data_set_0/output_0.pb";
+  EXPECT_EQ(agv("onnx run " + d + "model.onnx" + ins + " --expect " + other).exit_code, 1);
+  EXPECT_EQ(agv("onnx run " + d + "model.onnx --input " + d + "test_data_set_0/input_0.pb").exit_code, 2);  // too few inputs
+}
+
+TEST(AgvBench, RuntimeJsonHasTheNamedCounters) {
+  const CommandResult r = agv("bench runtime --json --min-time 0.01 --benchmark-args=--benchmark_filter=48-64-64-4");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::set<std::string> names;
+  for (const auto& b : j["benchmarks"]) {
+    names.insert(b["name"].get<std::string>());
+    for (const char* c : {"p50_us", "p99_us", "allocs_per_call"}) EXPECT_TRUE(b.contains(c)) << b.dump();
+    EXPECT_EQ(b["allocs_per_call"].get<double>(), 0.0) << b["name"];
+  }
+  EXPECT_TRUE(names.count("forward/48-64-64-4"));
+  EXPECT_TRUE(names.count("eigen_baseline/48-64-64-4"));
+}
+
 TEST(AgvHelp, EverySubcommandHasHelp) {
-  for (const char* sub : {"sim", "bench"}) {
+  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run"}) {
     const CommandResult r = agv(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--"), std::string::npos) << sub;
