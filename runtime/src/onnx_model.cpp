@@ -70,6 +70,7 @@ class Compiler {
       plan_->outputs.push_back({out.name(), plan_->values[it->second].shape});
     }
     if (plan_->outputs.empty()) return fail(StatusCode::invalid_argument, "graph", "has no outputs");
+    fuse_activations();
     for (const auto& p : model_.metadata_props()) plan_->metadata[p.key()] = p.value();
     plan_->ir_version = model_.ir_version();
     return std::move(plan_);
@@ -90,6 +91,31 @@ class Compiler {
                                                         std::to_string(CompiledModel::kMinOpset) + ", " +
                                                         std::to_string(CompiledModel::kMaxOpset) + "]");
     return Status::Ok();
+  }
+
+  // Folds an activation that directly follows a fast-path Gemm, and is the
+  // only reader of its output, into the Gemm: one pass over the data fewer.
+  void fuse_activations() {
+    std::vector<int> readers(plan_->values.size(), 0);
+    for (const Step& s : plan_->steps)
+      for (int id : s.inputs)
+        if (id >= 0) ++readers[id];
+    for (int id : plan_->output_ids) ++readers[id];
+    std::vector<Step> fused;
+    for (Step& s : plan_->steps) {
+      const bool activation = s.op == OpKind::relu || s.op == OpKind::tanh || s.op == OpKind::sigmoid;
+      if (activation && !fused.empty()) {
+        Step& prev = fused.back();
+        if (prev.op == OpKind::gemm && prev.weight >= 0 && prev.fused == OpKind::copy && prev.output == s.inputs[0] &&
+            readers[prev.output] == 1) {
+          prev.fused = s.op;
+          prev.output = s.output;
+          continue;
+        }
+      }
+      fused.push_back(std::move(s));
+    }
+    plan_->steps = std::move(fused);
   }
 
   Result<int> add_value(const std::string& name, Shape shape, ValueKind kind, const std::string& where) {

@@ -47,6 +47,7 @@ struct Step {
   bool trans_a = false, trans_b = false;
   int weight = -1;          // fast path: W = alpha op(B)^T (N x K), in Plan::matrices
   int bias = -1;            // fast path: beta C as a length-N vector, in Plan::vectors
+  OpKind fused = OpKind::copy;  // fast path: an activation folded into this Gemm (copy = none)
   std::int64_t c_row_stride = 0, c_col_stride = 0;  // general path: C broadcast
   Broadcast broadcast;      // Add
   float leaky_alpha = 0.01f;

@@ -26,9 +26,18 @@ void gemm(const Plan& plan, const Step& s, const std::vector<float*>& v) {
   ColMatrix Yt(Y, s.N, s.M);
   if (s.weight >= 0) {
     const Eigen::MatrixXf& W = plan.matrices[s.weight];  // alpha op(B)^T, N x K
-    if (s.trans_a) Yt.noalias() = W * ConstColMatrix(A, s.M, s.K).transpose();
+    if (s.M == 1) {  // the actor's case: a matrix-vector product, typed as one
+      Eigen::Map<Eigen::VectorXf> y(Y, s.N);
+      y.noalias() = W * Eigen::Map<const Eigen::VectorXf>(A, s.K);
+    } else if (s.trans_a) Yt.noalias() = W * ConstColMatrix(A, s.M, s.K).transpose();
     else Yt.noalias() = W * ConstColMatrix(A, s.K, s.M);
     if (s.bias >= 0) Yt.colwise() += plan.vectors[s.bias];
+    switch (s.fused) {
+      case OpKind::relu: Yt = Yt.cwiseMax(0.0f); break;
+      case OpKind::tanh: Yt = Yt.array().tanh().matrix(); break;
+      case OpKind::sigmoid: Yt = (1.0f / (1.0f + (-Yt.array()).exp())).matrix(); break;
+      default: break;
+    }
     return;
   }
   const float* B = v[s.inputs[1]];
