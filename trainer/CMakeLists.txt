@@ -27,9 +27,25 @@ add_library(agv_export export/mlp_onnx.cpp export/actor_export.cpp)
 target_include_directories(agv_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(agv_export PUBLIC agv_runtime Eigen3::Eigen PRIVATE onnx_proto protobuf::libprotobuf)
 
-add_library(agv_viz viz/scene_png.cpp)
+add_library(agv_viz viz/scene_png.cpp viz/plot_png.cpp)
 target_include_directories(agv_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(agv_viz PUBLIC agv_sim opencv_core opencv_imgproc opencv_imgcodecs)
+
+# Learning: MLPs, Adam, replay, DDPG/TD3, the training service, evaluation.
+find_package(Threads REQUIRED)
+add_library(agv_learn
+  learn/mlp.cpp
+  learn/replay_buffer.cpp
+  learn/ddpg.cpp
+  learn/train_config.cpp
+  learn/collector.cpp
+  learn/checkpoint.cpp
+  learn/trainer.cpp
+  eval/evaluation.cpp
+)
+target_include_directories(agv_learn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(agv_learn PUBLIC agv_sim agv_export agv_viz Threads::Threads)
+target_compile_options(agv_learn PRIVATE $<$<CONFIG:Release>:-O3>)
 
 add_executable(agv
   cli/main.cpp
@@ -38,11 +54,13 @@ add_executable(agv
   cli/sim_command.cpp
   cli/bench_command.cpp
   cli/onnx_command.cpp
+  cli/train_command.cpp
+  cli/eval_command.cpp
   bench/sim_bench.cpp
   bench/runtime_bench.cpp
   bench/alloc_counter.cpp
 )
 target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
                                        AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(agv PRIVATE agv_sim agv_viz agv_export CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
+target_link_libraries(agv PRIVATE agv_learn agv_sim agv_viz agv_export CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -12,5 +12,7 @@ using Runner = std::function<int()>;
 Runner add_sim_command(CLI::App& app);
 Runner add_bench_command(CLI::App& app);
 Runner add_onnx_command(CLI::App& app);
+Runner add_train_command(CLI::App& app);
+Runner add_eval_command(CLI::App& app);
 
 }  // namespace agv::cli

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   add(agv::cli::add_sim_command);
   add(agv::cli::add_bench_command);
   add(agv::cli::add_onnx_command);
+  add(agv::cli::add_train_command);
+  add(agv::cli::add_eval_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -36,7 +36,7 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
     env.scan(ranges);
     const Observation obs{ranges, env.pose(), env.speed(), &env.path(), env.goal_s()};
     if (Status s = builder.build(obs, state); !s.ok()) break;  // cannot happen with a matching spec
-    const policies::Command cmd = policy.act({builder, state, env.path(), env.pose(), env.goal_s()});
+    const policies::Command cmd = policy.act({ranges, builder, state, env.path(), env.pose(), env.goal_s()});
     if (opts.fan_every > 0 && env.steps() % opts.fan_every == 0)
       rec.fans.push_back(snapshot(env, builder.spec().tentacles, cmd.tentacle));
     const sim::StepResult r = env.step(cmd.curvature, cmd.speed);

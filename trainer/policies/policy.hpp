@@ -11,6 +11,7 @@
 namespace agv::policies {
 
 struct PolicyInput {
+  std::span<const float> scan;    // the raw ranges
   const StateBuilder& state;      // holds the last scan's points and projection
   std::span<const float> s;       // the state vector it built
   const GlobalPath& path;

@@ -27,12 +27,13 @@ Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
   sc.aisle_width = cfg.aisle_width;
   sc.goal_distance = cfg.goal_distance;
 
-  // Path: straight, or straight - gentle arc - straight, of about aisle_length.
+  // Path: straight, or straight - arc (radius 2-8 m, 15-90 degrees) - straight,
+  // of about aisle_length.
   sc.path.push_back(Vec2{0.0, 0.0});
   if (rng.bernoulli(cfg.curve_probability)) {
     const double first = rng.uniform(1.5, 4.0);
-    const double radius = rng.uniform(3.0, 8.0);
-    const double angle = rng.uniform(15.0, 50.0) * (rng.bernoulli(0.5) ? 1.0 : -1.0);
+    const double radius = rng.uniform(2.0, 8.0);
+    const double angle = rng.uniform(15.0, 90.0) * (rng.bernoulli(0.5) ? 1.0 : -1.0);
     const double arc_len = radius * std::abs(angle) * M_PI / 180.0;
     const double rest = std::max(1.0, cfg.aisle_length - first - arc_len);
     const double h = angle * M_PI / 180.0;

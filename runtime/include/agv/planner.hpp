@@ -56,6 +56,7 @@ class Planner {
   Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path);
   Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed, double goal_s);
 
+  double last_speed() const { return last_speed_; }
   const StateBuilder& state_builder() const { return builder_; }
   std::span<const float> last_state() const { return state_; }
 

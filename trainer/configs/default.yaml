@@ -1,0 +1,42 @@
+# agv train: the default configuration. Every value is documented; the paper's
+# Table 1 (its hyper-parameters) is missing, so these are the well-known
+# DDPG/TD3 defaults (Lillicrap et al. 2016, Fujimoto et al. 2018, CleanRL),
+# changed only where noted.
+seed: 1                  # every random draw of the run derives from it
+algo: td3                # ddpg (the paper's eqs. 5-7) | td3 (twin critics, delayed actor, target smoothing)
+
+env:
+  envs_per_worker: 8     # environments each worker thread steps in lockstep
+  # Random training scenarios (Table 2: 10 m x 2 m aisle, 0.5 m obstacles, 5 m local target)
+  obstacles_min: 1
+  obstacles_max: 3
+  curve_probability: 0.5 # half the aisles have an arc, so the policy also learns to turn
+  moving_probability: 0.0
+  other_agvs: 0
+
+learner:
+  actor_hidden: [128, 128]
+  critic_hidden: [128, 128]
+  gamma: 0.99            # reward discount
+  tau: 0.005             # Polyak factor of the target networks
+  actor_lr: 0.001        # Adam
+  critic_lr: 0.001       # Adam
+  batch_size: 256
+  buffer_size: 1000000   # transitions (440 B each)
+  warmup_steps: 5000     # uniform random actions before learning starts
+  inserts_per_update: 2  # rate limiter: environment steps per learner update (samples per insert = 256 / 2)
+  policy_delay: 2        # TD3: critic updates per actor update
+  target_noise: 0.2      # TD3: target policy smoothing sigma
+  target_noise_clip: 0.5 # TD3
+
+noise:                   # exploration N of eq. (5): zero-mean Gaussian, removed at evaluation
+  sigma_start: 0.4
+  sigma_end: 0.1
+  decay_steps: 150000    # linear decay over this many environment steps
+
+run:
+  export_every: 5000     # updates between ONNX exports (each also evaluated)
+  checkpoint_every: 10000
+  checkpoint_replay: false  # also store the replay buffer (440 MB at capacity)
+  eval_episodes: 50      # validation episodes per export, on seeds never trained on
+  sync_every: 500        # updates between actor snapshots for the workers

@@ -1,0 +1,57 @@
+#pragma once
+// Judging a policy the way planner users judge planners: outcomes and the
+// quality of the path, over a set of scenarios.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "agv/planner.hpp"
+#include "eval/episode.hpp"
+#include "sim/random_scenario.hpp"
+
+namespace agv::eval {
+
+// The runtime's planner as a simulator policy: what vehicles run, unchanged.
+class PlannerPolicy : public policies::Policy {
+ public:
+  explicit PlannerPolicy(Planner planner) : planner_(std::move(planner)) {}
+  std::string name() const override { return planner_.config().shield.enabled ? "drl+shield" : "drl"; }
+  policies::Command act(const policies::PolicyInput& in) override;
+  const std::vector<double>& decision_us() const { return decision_us_; }
+
+ private:
+  Planner planner_;
+  std::vector<double> decision_us_;
+};
+
+struct EpisodeMetrics {
+  sim::Outcome outcome = sim::Outcome::running;
+  int steps = 0;
+  double max_lateral = 0.0;     // [m] from the global path
+  double rms_lateral = 0.0;     // [m]
+  double min_clearance = 0.0;   // [m] body to the nearest obstacle (negative = overlap)
+  double path_length = 0.0;     // [m] driven
+  double reward = 0.0;
+};
+
+EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec);
+
+struct EvalSummary {
+  int episodes = 0;
+  double success_rate = 0, collision_rate = 0, edge_rate = 0, timeout_rate = 0;
+  double mean_max_lateral = 0, mean_rms_lateral = 0, mean_min_clearance = 0, mean_path_length = 0, mean_steps = 0;
+  double mean_reward = 0;
+  std::vector<EpisodeMetrics> per_episode;
+};
+
+EvalSummary summarize(std::vector<EpisodeMetrics> episodes);
+
+// The scenarios `agv eval --scenario random` uses: seeds from 2^40 up, a
+// range training never draws from (training seeds are below 2^32).
+std::vector<sim::Scenario> evaluation_scenarios(const sim::RandomScenarioConfig& cfg, int episodes, std::uint64_t seed);
+
+// Runs `model` through a fresh Planner on each scenario.
+Result<EvalSummary> evaluate_model(const std::shared_ptr<const CompiledModel>& model, const std::vector<sim::Scenario>& scenarios,
+                                   bool shield, const sim::EnvConfig& env_cfg = {});
+
+}  // namespace agv::eval

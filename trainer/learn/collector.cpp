@@ -1,0 +1,77 @@
+#include "learn/collector.hpp"
+
+#include <algorithm>
+
+#include "eval/episode.hpp"
+
+namespace agv::learn {
+
+Collector::Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
+                     const ActionDecodeConfig& action, std::uint64_t seed)
+    : scenarios_(scenarios), env_cfg_(env_cfg), action_(action), spec_(eval::state_spec_for(env_cfg)), builder_(spec_),
+      rng_(seed) {
+  ranges_.resize(spec_.laser.beams);
+  next_state_.resize(spec_.size());
+  states_.resize(spec_.size(), envs);
+  actions_.resize(action_.size(), envs);
+  running_.resize(envs);
+  for (int i = 0; i < envs; ++i) {
+    envs_.push_back(draw_environment());
+    observe(static_cast<std::size_t>(i), {states_.col(i).data(), static_cast<std::size_t>(spec_.size())});
+  }
+}
+
+sim::Environment Collector::draw_environment() {
+  // Training scenarios use seeds below 2^32; evaluation draws from 2^40 up.
+  for (;;) {
+    const std::uint64_t seed = rng_.next() & 0xffffffffULL;
+    auto env = sim::Environment::create(sim::random_scenario(scenarios_, seed), env_cfg_);
+    if (env.ok()) return std::move(env).value();
+  }
+}
+
+void Collector::reset(std::size_t i) {
+  envs_[i] = draw_environment();
+  running_[i] = {};
+  observe(i, {states_.col(static_cast<Eigen::Index>(i)).data(), static_cast<std::size_t>(spec_.size())});
+}
+
+void Collector::observe(std::size_t i, std::span<float> out) {
+  sim::Environment& env = envs_[i];
+  env.scan(ranges_);
+  (void)builder_.build({ranges_, env.pose(), env.speed(), &env.path(), env.goal_s()}, out);
+}
+
+void Collector::step(const Mlp* actor, double sigma, ReplayBuffer& replay, std::vector<EpisodeResult>& finished) {
+  // A = mu(S) + N, clipped to the actor's range [-1, 1] (eq. 5).
+  if (actor) {
+    actor->predict(states_, actions_);
+    for (Eigen::Index k = 0; k < actions_.size(); ++k)
+      actions_.data()[k] = std::clamp(actions_.data()[k] + static_cast<float>(sigma * rng_.normal()), -1.0f, 1.0f);
+  } else {
+    for (Eigen::Index k = 0; k < actions_.size(); ++k) actions_.data()[k] = static_cast<float>(rng_.uniform(-1.0, 1.0));
+  }
+  for (std::size_t i = 0; i < envs_.size(); ++i) {
+    const auto col = static_cast<Eigen::Index>(i);
+    const std::span<const float> a(actions_.col(col).data(), static_cast<std::size_t>(action_.size()));
+    const Action act = decode_action(a, action_);
+    const sim::StepResult r = envs_[i].step(act.curvature, act.speed);
+    observe(i, next_state_);
+    // Only contact ends the return: success and timeout bootstrap, because
+    // the AGV drives on along its global path after the local target.
+    const bool terminal = r.outcome == sim::Outcome::collision || r.outcome == sim::Outcome::edge;
+    const std::span<const float> s(states_.col(col).data(), static_cast<std::size_t>(spec_.size()));
+    replay.insert({s, a, static_cast<float>(r.reward.total()), next_state_, terminal});
+    running_[i].reward += r.reward.total();
+    ++running_[i].steps;
+    if (r.outcome != sim::Outcome::running) {
+      running_[i].outcome = r.outcome;
+      finished.push_back(running_[i]);
+      reset(i);
+    } else {
+      std::copy(next_state_.begin(), next_state_.end(), states_.col(col).data());
+    }
+  }
+}
+
+}  // namespace agv::learn

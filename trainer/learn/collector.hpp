@@ -1,0 +1,50 @@
+#pragma once
+// A worker's environments: steps them in lockstep with the current actor plus
+// exploration noise (eq. 5) and inserts every transition into the replay
+// buffer. One collector per worker thread; deterministic given its seed.
+#include <vector>
+
+#include "agv/action.hpp"
+#include "agv/state_builder.hpp"
+#include "learn/mlp.hpp"
+#include "learn/replay_buffer.hpp"
+#include "sim/environment.hpp"
+#include "sim/random_scenario.hpp"
+
+namespace agv::learn {
+
+struct EpisodeResult {
+  double reward = 0.0;
+  int steps = 0;
+  sim::Outcome outcome = sim::Outcome::running;
+};
+
+class Collector {
+ public:
+  Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
+            const ActionDecodeConfig& action, std::uint64_t seed);
+
+  // One step of every environment. `actor` null: uniform random actions
+  // (warm-up). Finished episodes are appended to `finished`.
+  void step(const Mlp* actor, double sigma, ReplayBuffer& replay, std::vector<EpisodeResult>& finished);
+  int envs() const { return static_cast<int>(envs_.size()); }
+  sim::Rng& rng() { return rng_; }
+
+ private:
+  sim::Environment draw_environment();
+  void reset(std::size_t i);
+  void observe(std::size_t i, std::span<float> out);
+
+  sim::RandomScenarioConfig scenarios_;
+  sim::EnvConfig env_cfg_;
+  ActionDecodeConfig action_;
+  StateSpec spec_;
+  StateBuilder builder_;
+  sim::Rng rng_;
+  std::vector<sim::Environment> envs_;
+  std::vector<EpisodeResult> running_;
+  Matrix states_, actions_;   // S x E, A x E
+  std::vector<float> ranges_, next_state_;
+};
+
+}  // namespace agv::learn

@@ -1,0 +1,132 @@
+#include "learn/mlp.hpp"
+
+#include <cmath>
+
+namespace agv::learn {
+namespace {
+
+void activate(Activation a, Matrix& z) {
+  switch (a) {
+    case Activation::relu: z = z.cwiseMax(0.0f); break;
+    case Activation::tanh: z = z.array().tanh().matrix(); break;
+    case Activation::sigmoid: z = (1.0f / (1.0f + (-z.array()).exp())).matrix(); break;
+    case Activation::leaky_relu: z = (z.array() >= 0.0f).select(z.array(), 0.01f * z.array()).matrix(); break;
+    case Activation::none: break;
+  }
+}
+
+// dL/dZ from dL/dY and the activated output Y (all four derivatives can be
+// written in terms of Y).
+void activation_grad(Activation a, const Matrix& y, Matrix& d) {
+  switch (a) {
+    case Activation::relu: d = (y.array() > 0.0f).select(d.array(), 0.0f).matrix(); break;
+    case Activation::tanh: d = (d.array() * (1.0f - y.array().square())).matrix(); break;
+    case Activation::sigmoid: d = (d.array() * y.array() * (1.0f - y.array())).matrix(); break;
+    case Activation::leaky_relu: d = (y.array() >= 0.0f).select(d.array(), 0.01f * d.array()).matrix(); break;
+    case Activation::none: break;
+  }
+}
+
+}  // namespace
+
+Mlp::Mlp(const std::vector<int>& sizes, Activation hidden, Activation output, sim::Rng& rng) {
+  for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+    const bool last = i + 2 == sizes.size();
+    const float bound = last ? 3e-3f : 1.0f / std::sqrt(static_cast<float>(sizes[i]));
+    Layer L;
+    L.W = Matrix::NullaryExpr(sizes[i + 1], sizes[i], [&] { return static_cast<float>(rng.uniform(-bound, bound)); });
+    L.b = Vector::NullaryExpr(sizes[i + 1], [&] { return static_cast<float>(rng.uniform(-bound, bound)); });
+    L.act = last ? output : hidden;
+    layers_.push_back(std::move(L));
+  }
+  inputs_.resize(layers_.size());
+  outputs_.resize(layers_.size());
+  scratch_.resize(layers_.size());
+}
+
+const Matrix& Mlp::forward(const Matrix& x) {
+  const Matrix* in = &x;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    inputs_[i] = *in;
+    Matrix& z = outputs_[i];
+    z.noalias() = layers_[i].W * *in;
+    z.colwise() += layers_[i].b;
+    activate(layers_[i].act, z);
+    in = &z;
+  }
+  return outputs_.back();
+}
+
+void Mlp::predict(const Matrix& x, Matrix& y) const {
+  Matrix h = x, z;
+  for (const Layer& L : layers_) {
+    z.noalias() = L.W * h;
+    z.colwise() += L.b;
+    activate(L.act, z);
+    std::swap(h, z);
+  }
+  y = std::move(h);
+}
+
+void Mlp::backward(const Matrix& dy, MlpGrad& grad, Matrix* dx) {
+  grad.dW.resize(layers_.size());
+  grad.db.resize(layers_.size());
+  Matrix d = dy;
+  for (std::size_t i = layers_.size(); i-- > 0;) {
+    activation_grad(layers_[i].act, outputs_[i], d);
+    grad.dW[i].noalias() = d * inputs_[i].transpose();
+    grad.db[i] = d.rowwise().sum();
+    if (i > 0 || dx) {
+      scratch_[i].noalias() = layers_[i].W.transpose() * d;
+      std::swap(d, scratch_[i]);
+    }
+  }
+  if (dx) *dx = std::move(d);
+}
+
+void Mlp::soft_update(const Mlp& other, float tau) {
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    layers_[i].W = tau * other.layers_[i].W + (1.0f - tau) * layers_[i].W;
+    layers_[i].b = tau * other.layers_[i].b + (1.0f - tau) * layers_[i].b;
+  }
+}
+
+std::vector<exporter::DenseLayer> Mlp::to_dense() const {
+  std::vector<exporter::DenseLayer> out;
+  for (const Layer& L : layers_) out.push_back({L.W, L.b, L.act});
+  return out;
+}
+
+std::size_t Mlp::parameter_count() const {
+  std::size_t n = 0;
+  for (const Layer& L : layers_) n += static_cast<std::size_t>(L.W.size() + L.b.size());
+  return n;
+}
+
+Adam::Adam(const Mlp& net, const AdamConfig& cfg) : cfg_(cfg) {
+  for (const Layer& L : net.layers()) {
+    mW_.push_back(Matrix::Zero(L.W.rows(), L.W.cols()));
+    vW_.push_back(Matrix::Zero(L.W.rows(), L.W.cols()));
+    mb_.push_back(Vector::Zero(L.b.size()));
+    vb_.push_back(Vector::Zero(L.b.size()));
+  }
+}
+
+void Adam::step(Mlp& net, const MlpGrad& g) {
+  ++t_;
+  const float c1 = 1.0f - std::pow(cfg_.beta1, static_cast<float>(t_));
+  const float c2 = 1.0f - std::pow(cfg_.beta2, static_cast<float>(t_));
+  const float step = cfg_.lr * std::sqrt(c2) / c1;  // bias correction folded into the step
+  const float eps = cfg_.eps * std::sqrt(c2);
+  auto update = [&](auto& param, const auto& grad, auto& m, auto& v) {
+    m = cfg_.beta1 * m + (1.0f - cfg_.beta1) * grad;
+    v = cfg_.beta2 * v + (1.0f - cfg_.beta2) * grad.cwiseProduct(grad);
+    param.array() -= step * m.array() / (v.array().sqrt() + eps);
+  };
+  for (std::size_t i = 0; i < net.layers().size(); ++i) {
+    update(net.layers()[i].W, g.dW[i], mW_[i], vW_[i]);
+    update(net.layers()[i].b, g.db[i], mb_[i], vb_[i]);
+  }
+}
+
+}  // namespace agv::learn

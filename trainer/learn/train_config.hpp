@@ -1,0 +1,41 @@
+#pragma once
+// The trainer's hyper-parameters, all in one YAML file (trainer/configs/).
+#include <cstdint>
+#include <string>
+
+#include "agv/status.hpp"
+#include "learn/ddpg.hpp"
+#include "sim/random_scenario.hpp"
+
+namespace agv::learn {
+
+struct NoiseConfig {
+  double sigma_start = 0.4, sigma_end = 0.1;
+  long decay_steps = 150000;
+  double sigma(long step) const {
+    const double t = decay_steps > 0 ? std::min(1.0, static_cast<double>(step) / decay_steps) : 1.0;
+    return sigma_start + t * (sigma_end - sigma_start);
+  }
+};
+
+struct TrainConfig {
+  std::uint64_t seed = 1;
+  int envs_per_worker = 8;
+  sim::RandomScenarioConfig scenarios;
+  LearnerConfig learner;
+  std::size_t buffer_size = 1000000;
+  long warmup_steps = 5000;
+  int inserts_per_update = 2;
+  NoiseConfig noise;
+  long export_every = 5000, checkpoint_every = 10000;
+  bool checkpoint_replay = false;
+  int eval_episodes = 50;
+  long sync_every = 500;
+  std::string source;  // the file it came from, for the model card
+
+  std::string describe() const;  // canonical text: checkpoints refuse another config
+};
+
+Result<TrainConfig> load_train_config(const std::string& path);
+
+}  // namespace agv::learn

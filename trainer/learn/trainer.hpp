@@ -1,0 +1,45 @@
+#pragma once
+// The training service: worker threads step simulated AGVs with the latest
+// actor plus noise and fill the replay buffer; one learner thread runs
+// DDPG/TD3 updates; a samples-per-insert rate limiter (as in Reverb) fixes the
+// ratio of updates to environment steps, so the learning result does not
+// depend on thread timing. Every `export_every` updates the actor is exported
+// to ONNX, evaluated through the runtime's Planner, and handed to `on_export`
+// (the DDS publisher hooks in there).
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "learn/train_config.hpp"
+
+namespace agv::learn {
+
+struct TrainOptions {
+  std::string out_dir;
+  int threads = 2;           // 1: collection and learning interleaved on one thread (bit-for-bit repeatable)
+  long max_updates = -1;     // stop after this many learner updates (-1: no limit)
+  double max_minutes = -1;   // stop after this much wall time (-1: no limit)
+  bool resume = false;
+  bool progress = true;      // a progress line on stderr
+};
+
+struct ExportedModel {
+  std::string path;
+  long version = 0, updates = 0;
+  double eval_success = 0.0;
+};
+
+struct TrainSummary {
+  long updates = 0, env_steps = 0, episodes = 0;
+  double seconds = 0.0;
+  ExportedModel last, best;
+};
+
+// Set by SIGINT/SIGTERM handlers: the run stops at the next update,
+// checkpoints and exports.
+extern std::atomic<bool> g_stop_requested;
+
+Result<TrainSummary> train(const TrainConfig& cfg, const TrainOptions& opts,
+                           const std::function<void(const ExportedModel&)>& on_export = {});
+
+}  // namespace agv::learn

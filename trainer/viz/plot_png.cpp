@@ -1,0 +1,69 @@
+#include "viz/plot_png.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+namespace agv::viz {
+
+std::vector<double> moving_average(const std::vector<double>& y, int window) {
+  std::vector<double> out(y.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    sum += y[i];
+    if (i >= static_cast<std::size_t>(window)) sum -= y[i - window];
+    out[i] = sum / static_cast<double>(std::min<std::size_t>(i + 1, window));
+  }
+  return out;
+}
+
+cv::Mat plot_lines(const std::vector<Series>& series, const PlotOptions& o) {
+  cv::Mat img(o.height, o.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int left = 80, right = 20, top = 40, bottom = 60;
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const Series& s : series)
+    for (std::size_t i = 0; i < s.y.size(); ++i) {
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+      if (std::isfinite(s.y[i])) y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+    }
+  if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  if (x1 <= x0) x1 = x0 + 1;
+  if (y1 <= y0) y1 = y0 + 1;
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad, y1 += pad;
+  auto px = [&](double x, double y) {
+    return cv::Point(left + static_cast<int>((x - x0) / (x1 - x0) * (o.width - left - right)),
+                     top + static_cast<int>((y1 - y) / (y1 - y0) * (o.height - top - bottom)));
+  };
+  // Axes, grid and tick labels.
+  char buf[64];
+  for (int i = 0; i <= 5; ++i) {
+    const double y = y0 + (y1 - y0) * i / 5.0, x = x0 + (x1 - x0) * i / 5.0;
+    cv::line(img, px(x0, y), px(x1, y), {230, 230, 230}, 1);
+    std::snprintf(buf, sizeof buf, "%.4g", y);
+    cv::putText(img, buf, {5, px(x0, y).y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {60, 60, 60}, 1, cv::LINE_AA);
+    std::snprintf(buf, sizeof buf, "%.4g", x);
+    cv::putText(img, buf, {px(x, y0).x - 15, o.height - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {60, 60, 60}, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, px(x0, y1), px(x1, y0), {80, 80, 80}, 1);
+  for (const Series& s : series) {
+    std::vector<cv::Point> pts;
+    for (std::size_t i = 0; i < s.y.size(); ++i)
+      if (std::isfinite(s.y[i])) pts.push_back(px(s.x[i], s.y[i]));
+    if (pts.size() > 1) cv::polylines(img, pts, false, s.color, s.thickness, cv::LINE_AA);
+  }
+  int ly = top + 15;
+  for (const Series& s : series) {
+    cv::line(img, {o.width - 230, ly - 4}, {o.width - 200, ly - 4}, s.color, 2, cv::LINE_AA);
+    cv::putText(img, s.label, {o.width - 195, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {30, 30, 30}, 1, cv::LINE_AA);
+    ly += 18;
+  }
+  cv::putText(img, o.title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {20, 20, 20}, 1, cv::LINE_AA);
+  cv::putText(img, o.x_label, {o.width / 2 - 40, o.height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {20, 20, 20}, 1, cv::LINE_AA);
+  cv::putText(img, o.y_label, {5, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {20, 20, 20}, 1, cv::LINE_AA);
+  return img;
+}
+
+}  // namespace agv::viz
