@@ -46,6 +46,15 @@ if(AGV_BUILD_TRAINER)
   target_compile_definitions(agv_sim_tests PRIVATE AGV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/trainer/scenarios")
   gtest_discover_tests(agv_sim_tests)
 
+  add_executable(agv_learn_tests
+    learn/mlp_test.cpp
+    learn/replay_buffer_test.cpp
+    learn/trainer_test.cpp
+  )
+  target_link_libraries(agv_learn_tests PRIVATE agv_learn GTest::gtest_main)
+  target_compile_definitions(agv_learn_tests PRIVATE AGV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}" AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(agv_learn_tests)
+
   # The command line, as users call it: runs the real `agv` binary.
   find_package(nlohmann_json REQUIRED)
   add_executable(agv_cli_tests cli/agv_cli_test.cpp)
