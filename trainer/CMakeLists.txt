@@ -58,6 +58,7 @@ add_executable(agv
   cli/eval_command.cpp
   bench/sim_bench.cpp
   bench/runtime_bench.cpp
+  bench/learner_bench.cpp
   bench/alloc_counter.cpp
 )
 target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"

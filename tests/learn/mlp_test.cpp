@@ -47,7 +47,7 @@ TEST(MlpGradients, ActorMatchesFiniteDifferences) {
   net.forward(x);
   MlpGrad g;
   Matrix dx;
-  net.backward(c, g, &dx);
+  net.backward(c, &g, &dx);
   check_gradients(net, g, [&] { return loss_of([&] { Matrix y; net.predict(x, y); return y; }, c); });
   // dL/dX too.
   Matrix xp = x;
@@ -72,7 +72,7 @@ TEST(MlpGradients, CriticMatchesFiniteDifferences) {
   const Matrix x = Matrix::Random(6, 5), c = Matrix::Random(1, 5);
   critic.forward(x);
   MlpGrad g;
-  critic.backward(c, g, nullptr);
+  critic.backward(c, &g, nullptr);
   check_gradients(critic, g, [&] { return loss_of([&] { Matrix y; critic.predict(x, y); return y; }, c); });
 }
 
@@ -96,10 +96,11 @@ TEST(MlpGradients, ActorThroughCriticMatchesFiniteDifferences) {
   Matrix sa(6, 3);
   sa << s, a;
   critic.forward(sa);
-  MlpGrad gc, ga;
-  Matrix dsa;
-  critic.backward(Matrix::Constant(1, 3, -1.0f / 3.0f), gc, &dsa);
-  actor.backward(dsa.bottomRows(2), ga, nullptr);
+  MlpGrad ga;
+  Matrix da;
+  critic.backward(Matrix::Constant(1, 3, -1.0f / 3.0f), nullptr, &da, 4);  // the action rows only
+  ASSERT_EQ(da.rows(), 2);
+  actor.backward(da, &ga, nullptr);
   check_gradients(actor, ga, loss);
 }
 

@@ -5,5 +5,6 @@ namespace agv::bench {
 
 void register_sim_benchmarks();
 void register_runtime_benchmarks();
+void register_learner_benchmarks(int hidden, int batch);
 
 }  // namespace agv::bench

@@ -2,7 +2,6 @@
 // JSON (figures as counters); other flags pass through (--benchmark_filter=...).
 #include <benchmark/benchmark.h>
 
-#include <map>
 
 #include "bench/benchmarks.hpp"
 #include "cli/commands.hpp"
@@ -14,18 +13,18 @@ struct BenchArgs {
   std::string target;
   bool json = false;
   double min_time = 0.5;
+  int hidden = 128, batch = 256;
   std::vector<std::string> extra;
 };
 
 int run_bench(const BenchArgs& a) {
-  static const std::map<std::string, void (*)()> targets = {{"sim", bench::register_sim_benchmarks},
-                                                                   {"runtime", bench::register_runtime_benchmarks}};
-  const auto it = targets.find(a.target);
-  if (it == targets.end()) {
-    std::fprintf(stderr, "agv bench: unknown target '%s' (known: sim, runtime)\n", a.target.c_str());
+  if (a.target == "sim") bench::register_sim_benchmarks();
+  else if (a.target == "runtime") bench::register_runtime_benchmarks();
+  else if (a.target == "learner") bench::register_learner_benchmarks(a.hidden, a.batch);
+  else {
+    std::fprintf(stderr, "agv bench: unknown target '%s' (known: sim, runtime, learner)\n", a.target.c_str());
     return 2;
   }
-  it->second();
   std::vector<std::string> args = {"agv-bench", "--benchmark_min_time=" + std::to_string(a.min_time)};
   if (a.json) args.push_back("--benchmark_format=json");
   args.insert(args.end(), a.extra.begin(), a.extra.end());
@@ -43,10 +42,12 @@ int run_bench(const BenchArgs& a) {
 
 Runner add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* sub = app.add_subcommand("bench", "Run a benchmark suite (Google Benchmark): sim, runtime");
-  sub->add_option("target", args->target, "What to measure: sim | runtime")->required();
+  CLI::App* sub = app.add_subcommand("bench", "Run a benchmark suite (Google Benchmark): sim, runtime, learner");
+  sub->add_option("target", args->target, "What to measure: sim | runtime | learner")->required();
   sub->add_flag("--json", args->json, "Print Google Benchmark's JSON");
   sub->add_option("--min-time", args->min_time, "Minimum seconds per benchmark")->check(CLI::Range(0.01, 600.0));
+  sub->add_option("--hidden", args->hidden, "learner: hidden layer width")->check(CLI::Range(1, 4096));
+  sub->add_option("--batch", args->batch, "learner: batch size")->check(CLI::Range(1, 65536));
   sub->add_option("--benchmark-args", args->extra, "Extra Google Benchmark flags, e.g. --benchmark_filter=step");
   return [args] { return run_bench(*args); };
 }

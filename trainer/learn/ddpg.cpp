@@ -39,7 +39,7 @@ void DdpgLearner::critic_step(Mlp& critic, Adam& opt, const Matrix& sa, const Ei
   const Eigen::RowVectorXf err = q.row(0) - target;
   loss = err.squaredNorm() / static_cast<float>(err.size());
   dq_ = (2.0f / static_cast<float>(err.size())) * err;
-  critic.backward(dq_, g_, nullptr);
+  critic.backward(dq_, &g_, nullptr);
   opt.step(critic, g_);
 }
 
@@ -79,10 +79,8 @@ UpdateStats DdpgLearner::update(const Batch& b, sim::Rng& rng) {
     const Matrix& q = critic1_.forward(sa_);
     last_.actor_q = q.mean();
     dq_ = Matrix::Constant(1, B, -1.0f / static_cast<float>(B));
-    MlpGrad critic_grad;  // computed to reach dL/dA; the critic is not stepped
-    critic1_.backward(dq_, critic_grad, &dsa_);
-    const Matrix da = dsa_.bottomRows(A_);
-    actor_.backward(da, g_, nullptr);
+    critic1_.backward(dq_, nullptr, &dsa_, S_);  // dL/dA only: the critic is not stepped here
+    actor_.backward(dsa_, &g_, nullptr);
     actor_opt_.step(actor_, g_);
     actor_target_.soft_update(actor_, cfg_.tau);
     critic1_target_.soft_update(critic1_, cfg_.tau);

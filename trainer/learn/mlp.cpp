@@ -39,15 +39,14 @@ Mlp::Mlp(const std::vector<int>& sizes, Activation hidden, Activation output, si
     L.act = last ? output : hidden;
     layers_.push_back(std::move(L));
   }
-  inputs_.resize(layers_.size());
   outputs_.resize(layers_.size());
   scratch_.resize(layers_.size());
 }
 
 const Matrix& Mlp::forward(const Matrix& x) {
+  input_ = &x;
   const Matrix* in = &x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    inputs_[i] = *in;
     Matrix& z = outputs_[i];
     z.noalias() = layers_[i].W * *in;
     z.colwise() += layers_[i].b;
@@ -68,20 +67,27 @@ void Mlp::predict(const Matrix& x, Matrix& y) const {
   y = std::move(h);
 }
 
-void Mlp::backward(const Matrix& dy, MlpGrad& grad, Matrix* dx) {
-  grad.dW.resize(layers_.size());
-  grad.db.resize(layers_.size());
+void Mlp::backward(const Matrix& dy, MlpGrad* grad, Matrix* dx, int dx_from) {
+  if (grad) {
+    grad->dW.resize(layers_.size());
+    grad->db.resize(layers_.size());
+  }
   Matrix d = dy;
   for (std::size_t i = layers_.size(); i-- > 0;) {
     activation_grad(layers_[i].act, outputs_[i], d);
-    grad.dW[i].noalias() = d * inputs_[i].transpose();
-    grad.db[i] = d.rowwise().sum();
-    if (i > 0 || dx) {
+    const Matrix& input = i == 0 ? *input_ : outputs_[i - 1];
+    if (grad) {
+      grad->dW[i].noalias() = d * input.transpose();
+      grad->db[i] = d.rowwise().sum();
+    }
+    if (i > 0) {
       scratch_[i].noalias() = layers_[i].W.transpose() * d;
       std::swap(d, scratch_[i]);
+    } else if (dx) {
+      const auto cols = layers_[0].W.cols() - dx_from;
+      dx->noalias() = layers_[0].W.rightCols(cols).transpose() * d;
     }
   }
-  if (dx) *dx = std::move(d);
 }
 
 void Mlp::soft_update(const Mlp& other, float tau) {

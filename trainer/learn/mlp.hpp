@@ -42,9 +42,11 @@ class Mlp {
   const Matrix& forward(const Matrix& x);
   // Forward without keeping anything (targets, acting).
   void predict(const Matrix& x, Matrix& y) const;
-  // Backward from dL/dY of the last forward(): accumulates nothing, writes
-  // the parameter gradients into `grad` and returns dL/dX in `dx` (if non-null).
-  void backward(const Matrix& dy, MlpGrad& grad, Matrix* dx);
+  // Backward from dL/dY of the last forward(): writes the parameter
+  // gradients into `grad` (if non-null) and dL/dX into `dx` (if non-null),
+  // only for input rows from `dx_from` on (the actor needs just the action
+  // rows of the critic's input gradient).
+  void backward(const Matrix& dy, MlpGrad* grad, Matrix* dx, int dx_from = 0);
 
   // theta <- tau * other + (1 - tau) * theta (Polyak averaging of targets).
   void soft_update(const Mlp& other, float tau);
@@ -53,8 +55,8 @@ class Mlp {
 
  private:
   std::vector<Layer> layers_;
-  std::vector<Matrix> inputs_;  // input of each layer, from the last forward()
-  std::vector<Matrix> outputs_; // activated output of each layer
+  const Matrix* input_ = nullptr;  // the last forward()'s input (the caller keeps it alive)
+  std::vector<Matrix> outputs_;   // activated output of each layer
   std::vector<Matrix> scratch_;
 };
 

@@ -1,0 +1,49 @@
+// Learner throughput: DDPG updates per second (critic, actor through the
+// critic, both target networks) on one thread, batch sampled from a full
+// replay buffer, for the default state and action sizes.
+#include <benchmark/benchmark.h>
+
+#include "agv/action.hpp"
+#include "agv/state_spec.hpp"
+#include "bench/benchmarks.hpp"
+#include "learn/ddpg.hpp"
+
+namespace agv::bench {
+namespace {
+
+void BM_LearnerUpdate(benchmark::State& state, int hidden, int batch, bool td3) {
+  const int S = StateSpec{}.size(), A = ActionDecodeConfig{}.size();
+  learn::LearnerConfig cfg;
+  cfg.td3 = td3;
+  cfg.actor_hidden = cfg.critic_hidden = {hidden, hidden};
+  cfg.batch_size = batch;
+  sim::Rng rng(1);
+  learn::DdpgLearner learner(S, A, cfg, rng);
+  learn::ReplayBuffer replay(100000, S, A);
+  std::vector<float> s(S), a(A), s2(S);
+  for (int i = 0; i < 100000; ++i) {
+    for (float& v : s) v = static_cast<float>(rng.uniform());
+    for (float& v : a) v = static_cast<float>(rng.uniform(-1, 1));
+    for (float& v : s2) v = static_cast<float>(rng.uniform());
+    replay.insert({s, a, static_cast<float>(rng.uniform()), s2, rng.bernoulli(0.02)});
+  }
+  learn::Batch b;
+  for (auto _ : state) {
+    replay.sample(batch, rng, b);
+    const learn::UpdateStats st = learner.update(b, rng);
+    benchmark::DoNotOptimize(st.critic_loss);
+  }
+  state.counters["updates_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["hidden"] = hidden;
+  state.counters["batch"] = batch;
+}
+
+}  // namespace
+
+void register_learner_benchmarks(int hidden, int batch) {
+  const std::string shape = "/" + std::to_string(hidden) + "x" + std::to_string(batch);
+  benchmark::RegisterBenchmark(("learner/ddpg" + shape).c_str(), BM_LearnerUpdate, hidden, batch, false)->UseRealTime();
+  benchmark::RegisterBenchmark(("learner/td3" + shape).c_str(), BM_LearnerUpdate, hidden, batch, true)->UseRealTime();
+}
+
+}  // namespace agv::bench
