@@ -132,6 +132,7 @@ TEST(Ddpg, CriticLearnsAConstantReward) {
   // With gamma = 0 the critic must converge to the reward itself.
   LearnerConfig cfg;
   cfg.gamma = 0.0f;
+  cfg.critic_lr = 1e-3f;
   cfg.actor_hidden = {16};
   cfg.critic_hidden = {16};
   cfg.batch_size = 32;

@@ -71,7 +71,8 @@ int run_eval(const EvalArgs& a) {
     eval::PlannerPolicy policy(std::move(planner).value());
     StateBuilder builder(pc.spec);
     const eval::EpisodeRecord rec = eval::run_episode(*env, policy, builder, {a.png.empty() ? 0 : 30});
-    for (const auto& [k, v] : to_json(rec, false).items()) j[k] = v;
+    const nlohmann::json episode = to_json(rec, false);
+    for (const auto& [k, v] : episode.items()) j[k] = v;
     if (!a.png.empty()) {
       const cv::Mat img = viz::render_scene(initial, {{j["planner"].get<std::string>(), rec.trajectory, viz::layer_color(0)}}, rec.fans,
                                             {90.0, scenarios[0].name + "  " + j["planner"].get<std::string>() + "  " +

@@ -19,8 +19,8 @@ learner:
   critic_hidden: [128, 128]
   gamma: 0.99            # reward discount
   tau: 0.005             # Polyak factor of the target networks
-  actor_lr: 0.001        # Adam
-  critic_lr: 0.001       # Adam
+  actor_lr: 0.0003       # Adam (the TD3 paper's 3e-4; 1e-3 drifted into a dawdling policy here)
+  critic_lr: 0.0003      # Adam
   batch_size: 256
   buffer_size: 1000000   # transitions (440 B each)
   warmup_steps: 5000     # uniform random actions before learning starts
@@ -38,5 +38,6 @@ run:
   export_every: 5000     # updates between ONNX exports (each also evaluated)
   checkpoint_every: 10000
   checkpoint_replay: false  # also store the replay buffer (440 MB at capacity)
-  eval_episodes: 50      # validation episodes per export, on seeds never trained on
+  eval_episodes: 50      # validation episodes per export (seed set 0 of `agv eval`, never trained on);
+                         # the best one is kept as OUT/best.onnx. Report on another set (agv eval --seed 1).
   sync_every: 500        # updates between actor snapshots for the workers

@@ -21,8 +21,8 @@ struct LearnerConfig {
   std::vector<int> critic_hidden{128, 128};
   float gamma = 0.99f;
   float tau = 0.005f;
-  float actor_lr = 1e-3f;
-  float critic_lr = 1e-3f;
+  float actor_lr = 3e-4f;
+  float critic_lr = 3e-4f;
   int batch_size = 256;
   int policy_delay = 2;            // TD3
   float target_noise = 0.2f;       // TD3 target policy smoothing sigma

@@ -286,7 +286,7 @@ class Run {
     if (cfg_.eval_episodes > 0) {
       auto model = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(bytes->data()), bytes->size()});
       if (model.ok()) {
-        auto summary = eval::evaluate_model(*model, eval::evaluation_scenarios(cfg_.scenarios, cfg_.eval_episodes, 1), false);
+        auto summary = eval::evaluate_model(*model, eval::evaluation_scenarios(cfg_.scenarios, cfg_.eval_episodes, 0), false);
         if (summary.ok()) e.eval_success = summary->success_rate;
       }
     }

@@ -119,7 +119,9 @@ StepResult Environment::step(double curvature, double speed) {
   if (!std::isfinite(curvature) || !std::isfinite(speed)) curvature = 0.0, speed = 0.0;  // unusable command: stop
   const RewardConfig& w = cfg_.reward;
   r.zone = classify(zone_contacts(curvature));
-  r.reward.zone = w.w_zone * zone_reward(r.zone);
+  // r^D scores the tentacle the AGV follows; a stopped AGV follows none (and
+  // must not earn the "clear" bonus by standing still).
+  r.reward.zone = speed > 0.0 ? w.w_zone * zone_reward(r.zone) : 0.0;
 
   const Pose2 before = pose_;
   const PathProjection p0 = path_.project(before.position());

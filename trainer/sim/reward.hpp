@@ -5,7 +5,8 @@
 //   r^n  -w_normal * delta|d_n| / (v dt): negative when the normal distance to
 //        the path grows, positive when the AGV returns to it
 //   r^c  collision penalty (-100) on contact with an obstacle, an AGV or an edge
-//   r^D  eq. (4) for the chosen tentacle (zone_class.hpp), times w_zone
+//   r^D  eq. (4) for the chosen tentacle (zone_class.hpp), times w_zone; 0 while
+//        stopped (no tentacle is followed, so standing still earns nothing)
 // The scaling by v dt keeps r^q and r^n comparable to r^D whatever the speed.
 namespace agv::sim {
 
