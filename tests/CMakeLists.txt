@@ -60,7 +60,7 @@ if(AGV_BUILD_TRAINER)
   add_executable(agv_cli_tests cli/agv_cli_test.cpp)
   target_link_libraries(agv_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(agv_cli_tests PRIVATE AGV_BIN="$<TARGET_FILE:agv>"
-                             AGV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+                             AGV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}" AGV_TEST_SRC="${CMAKE_CURRENT_SOURCE_DIR}")
   add_dependencies(agv_cli_tests agv)
   gtest_discover_tests(agv_cli_tests)
 endif()

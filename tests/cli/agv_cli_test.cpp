@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <nlohmann/json.hpp>
@@ -140,8 +141,38 @@ TEST(AgvBench, RuntimeJsonHasTheNamedCounters) {
   EXPECT_TRUE(names.count("eigen_baseline/48-64-64-4"));
 }
 
+TEST(AgvTrain, SigtermCheckpointsExportsAndExitsCleanly) {
+  const std::string out = std::string(AGV_TEST_TMP) + "/train_sigterm";
+  std::filesystem::remove_all(out);
+  const std::string cfg = std::string(AGV_TEST_SRC) + "/learn/tiny.yaml";
+  // Start a long run in the background, stop it with SIGTERM after 3 s.
+  const std::string cmd = "timeout -s TERM 3 " + std::string(AGV_BIN) + " train --config " + cfg + " --out " + out +
+                          " --minutes 10 --threads 2 --json > " + out + ".json 2>/dev/null; echo $? > " + out + ".rc";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream rc(out + ".rc");
+  int code = -1;
+  rc >> code;
+  EXPECT_EQ(code, 124) << "timeout(1) reports 124 when it had to signal; the trainer must then exit 0 on its own";
+  std::ifstream js(out + ".json");
+  const auto j = nlohmann::json::parse(js);
+  EXPECT_GT(j["updates"].get<long>(), 0);
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoint.bin"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/actor.onnx"));
+  // And it resumes from there.
+  const CommandResult again = agv("train --config " + cfg + " --out " + out + " --threads 2 --resume --steps " +
+                                  std::to_string(j["updates"].get<long>() + 20) + " --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["updates"].get<long>(), j["updates"].get<long>() + 20);
+  EXPECT_NE(again.err.find("resumed at"), std::string::npos);
+}
+
+TEST(AgvTrain, BadConfigExitsTwo) {
+  EXPECT_EQ(agv("train --config /etc/hostname --out /tmp/x").exit_code, 2);
+  EXPECT_EQ(agv("train --out").exit_code, 2);
+}
+
 TEST(AgvHelp, EverySubcommandHasHelp) {
-  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run"}) {
+  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run", "train", "eval"}) {
     const CommandResult r = agv(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--"), std::string::npos) << sub;
