@@ -30,6 +30,9 @@ target_compile_definitions(agv_runtime PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 # Neither flag changes a computed value.
 target_compile_options(agv_runtime PRIVATE -fopenmp-simd -fno-trapping-math $<$<CONFIG:Release>:-O3>)
 
+find_package(Threads REQUIRED)
+add_subdirectory(dds)
+
 # Installed and exported as a CMake package: find_package(agv_runtime), target agv::runtime.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

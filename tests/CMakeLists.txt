@@ -25,6 +25,11 @@ if(AGV_BUILD_TRAINER)
   target_link_libraries(agv_onnx_tests PRIVATE agv_runtime agv_export onnx_proto GTest::gtest_main Threads::Threads)
   gtest_discover_tests(agv_onnx_tests)
 
+  add_executable(agv_dds_tests dds/dds_test.cpp)
+  target_link_libraries(agv_dds_tests PRIVATE agv_runtime_dds agv_export onnx_proto GTest::gtest_main)
+  target_compile_definitions(agv_dds_tests PRIVATE AGV_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto")
+  gtest_discover_tests(agv_dds_tests PROPERTIES TIMEOUT 60)
+
   add_executable(make_test_actor tools/make_test_actor.cpp)
   target_link_libraries(make_test_actor PRIVATE agv_export)
   # Vehicle software's view: install, find_package(agv_runtime), build the example.

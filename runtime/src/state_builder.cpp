@@ -13,6 +13,9 @@ float clampf(double v, double lo, double hi) { return static_cast<float>(std::cl
 }  // namespace
 
 StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
+  // Room for the edges near the AGV on any ordinary path, so that a planner
+  // built off the control thread (a hot-swapped model) never allocates there.
+  near_edges_.reserve(512);
   const int n = spec_.laser.beams;
   beam_cos_.resize(n);
   beam_sin_.resize(n);

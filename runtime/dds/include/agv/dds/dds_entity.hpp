@@ -1,0 +1,66 @@
+#pragma once
+// RAII around Cyclone DDS entities (the C API): an Entity deletes its handle,
+// and with it every child (a participant's topics, readers and writers).
+// Factories return Result<>, with the DDS return code in the message.
+#include <dds/dds.h>
+
+#include <string>
+#include <utility>
+
+#include "agv/status.hpp"
+
+namespace agv::dds {
+
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t h) : h_(h) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& o) noexcept : h_(std::exchange(o.h_, 0)) {}
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) reset(), h_ = std::exchange(o.h_, 0);
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+
+  dds_entity_t get() const { return h_; }
+  explicit operator bool() const { return h_ > 0; }
+  void reset() {
+    if (h_ > 0) dds_delete(h_);
+    h_ = 0;
+  }
+
+ private:
+  dds_entity_t h_ = 0;
+};
+
+class Qos {
+ public:
+  Qos() : q_(dds_create_qos()) {}
+  ~Qos() { dds_delete_qos(q_); }
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  dds_qos_t* get() const { return q_; }
+
+ private:
+  dds_qos_t* q_;
+};
+
+inline Status dds_status(dds_return_t rc, const std::string& what) {
+  if (rc >= 0) return Status::Ok();
+  return {StatusCode::io_error, what + ": " + dds_strretcode(rc)};
+}
+
+inline Result<Entity> make_entity(dds_entity_t h, const std::string& what) {
+  if (h < 0) return Status{StatusCode::io_error, what + ": " + dds_strretcode(h)};
+  return Entity(h);
+}
+
+// Domain participant; the domain id comes from --domain, the configuration
+// from CYCLONEDDS_URI as Cyclone reads it.
+inline Result<Entity> make_participant(dds_domainid_t domain) {
+  return make_entity(dds_create_participant(domain, nullptr, nullptr), "create participant on domain " + std::to_string(domain));
+}
+
+}  // namespace agv::dds

@@ -1,0 +1,29 @@
+#pragma once
+// The trainer's side of the hot-push: signs an ONNX model and writes it on
+// agv/policy. A write that times out (the history is full while a large
+// model is still being delivered) is retried.
+#include <string>
+
+#include "agv/dds/dds_entity.hpp"
+#include "agv/dds/policy_verifier.hpp"
+
+namespace agv::dds {
+
+class PolicyPublisher {
+ public:
+  static Result<PolicyPublisher> create(dds_domainid_t domain);
+
+  // Publishes `onnx` as `version` of `model_id`, signed with `key`.
+  Status publish(const std::string& model_id, std::uint64_t version, std::span<const std::uint8_t> onnx, const Ed25519Key& key,
+                 const StateSpec& spec, int retries = 5);
+  // Publishes a message as given (tests use it to send tampered updates).
+  Status publish_raw(const PolicyMessage& msg, int retries = 5);
+  // Waits until at least `count` readers have matched (or the timeout).
+  bool wait_for_readers(int count, double timeout_s) const;
+
+ private:
+  PolicyPublisher() = default;
+  Entity participant_, topic_, writer_;
+};
+
+}  // namespace agv::dds

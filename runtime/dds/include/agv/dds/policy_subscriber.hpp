@@ -1,0 +1,60 @@
+#pragma once
+// The vehicle's side of the hot-push: a background thread that takes policy
+// updates from DDS, verifies each (policy_verifier.hpp), swaps the accepted
+// ones into the model slot, counts rejections and reports both on the
+// vehicle status topic. It never runs on the control thread; the vehicle
+// keeps driving on the model it has whatever arrives.
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "agv/dds/topics.hpp"
+#include "agv/dds/model_slot.hpp"
+#include "agv/dds/policy_verifier.hpp"
+
+namespace agv::dds {
+
+struct PolicyEvent {
+  bool accepted = false;
+  std::uint64_t version = 0;
+  std::string model_id;
+  RejectReason reason = RejectReason::invalid_model;  // when rejected
+  std::string detail;
+  double verify_ms = 0.0;  // receive to swap (accepted) or to refusal
+};
+
+struct SubscriberConfig {
+  dds_domainid_t domain = 0;
+  std::string vehicle_id = "vehicle";
+  VerifierConfig verifier;
+};
+
+class PolicySubscriber {
+ public:
+  // Starts the thread. `on_event` runs on the subscriber's thread.
+  static Result<std::unique_ptr<PolicySubscriber>> start(const SubscriberConfig& cfg, ModelSlot& slot,
+                                                         std::function<void(const PolicyEvent&)> on_event = {});
+  ~PolicySubscriber();  // stops and joins
+
+  std::uint64_t accepted() const { return accepted_.load(); }
+  std::uint64_t rejected() const { return rejected_.load(); }
+
+ private:
+  PolicySubscriber(const SubscriberConfig& cfg, ModelSlot& slot, std::function<void(const PolicyEvent&)> on_event);
+  void loop();
+  void handle(const agv_msg_PolicyUpdate& m);
+  void publish_status(const PolicyEvent* last_rejection);
+
+  SubscriberConfig cfg_;
+  ModelSlot& slot_;
+  std::function<void(const PolicyEvent&)> on_event_;
+  Entity participant_, policy_topic_, reader_, status_topic_, status_writer_, waitset_, guard_, readcond_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> accepted_{0}, rejected_{0};
+  std::string last_reason_, last_detail_;
+  std::thread thread_;
+};
+
+}  // namespace agv::dds

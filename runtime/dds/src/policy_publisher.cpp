@@ -1,0 +1,63 @@
+#include "agv/dds/policy_publisher.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include "agv/dds/topics.hpp"
+
+namespace agv::dds {
+
+Result<PolicyPublisher> PolicyPublisher::create(dds_domainid_t domain) {
+  PolicyPublisher p;
+  auto part = make_participant(domain);
+  if (!part.ok()) return part.status();
+  p.participant_ = std::move(part).value();
+  auto topic = make_topic(p.participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state);
+  if (!topic.ok()) return topic.status();
+  p.topic_ = std::move(topic).value();
+  auto w = make_writer(p.participant_, p.topic_, TopicKind::latest_state);
+  if (!w.ok()) return w.status();
+  p.writer_ = std::move(w).value();
+  return p;
+}
+
+Status PolicyPublisher::publish(const std::string& model_id, std::uint64_t version, std::span<const std::uint8_t> onnx,
+                                const Ed25519Key& key, const StateSpec& spec, int retries) {
+  auto msg = sign_policy(model_id, version, onnx, key, spec);
+  if (!msg.ok()) return msg.status();
+  return publish_raw(*msg, retries);
+}
+
+Status PolicyPublisher::publish_raw(const PolicyMessage& msg, int retries) {
+  if (msg.onnx.size() > agv_msg_MAX_MODEL_BYTES) return {StatusCode::out_of_range, "model exceeds the wire bound of 8 MiB"};
+  agv_msg_PolicyUpdate m{};
+  std::strncpy(m.model_id, msg.header.model_id.c_str(), sizeof m.model_id - 1);
+  m.version = msg.header.version;
+  std::strncpy(m.state_spec_hash, msg.header.state_spec_hash.c_str(), sizeof m.state_spec_hash - 1);
+  std::memcpy(m.sha256, msg.header.digest.data(), 32);
+  std::strncpy(m.key_id, msg.header.key_id.c_str(), sizeof m.key_id - 1);
+  std::memcpy(m.signature, msg.signature.data(), 64);
+  m.onnx._buffer = const_cast<std::uint8_t*>(msg.onnx.data());  // dds_write only reads it
+  m.onnx._length = m.onnx._maximum = static_cast<std::uint32_t>(msg.onnx.size());
+  m.onnx._release = false;
+  dds_return_t rc = DDS_RETCODE_OK;
+  for (int attempt = 0; attempt <= retries; ++attempt) {
+    rc = dds_write(writer_.get(), &m);
+    if (rc != DDS_RETCODE_TIMEOUT) break;
+  }
+  return dds_status(rc, "write policy update");
+}
+
+bool PolicyPublisher::wait_for_readers(int count, double timeout_s) const {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    dds_publication_matched_status_t st;
+    if (dds_get_publication_matched_status(writer_.get(), &st) == DDS_RETCODE_OK && static_cast<int>(st.current_count) >= count)
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+}  // namespace agv::dds

@@ -1,0 +1,121 @@
+#include "agv/dds/policy_subscriber.hpp"
+
+#include <chrono>
+#include <cstring>
+
+#include "agv/dds/topics.hpp"
+
+namespace agv::dds {
+namespace {
+
+void copy_string(char* dst, std::size_t cap, const std::string& s) {
+  const std::size_t n = std::min(cap - 1, s.size());
+  std::memcpy(dst, s.data(), n);
+  dst[n] = '\0';
+}
+
+// Fixed-size string fields from the wire may lack their terminator.
+std::string read_string(const char* src, std::size_t cap) { return std::string(src, strnlen(src, cap)); }
+
+}  // namespace
+
+PolicySubscriber::PolicySubscriber(const SubscriberConfig& cfg, ModelSlot& slot, std::function<void(const PolicyEvent&)> on_event)
+    : cfg_(cfg), slot_(slot), on_event_(std::move(on_event)) {}
+
+Result<std::unique_ptr<PolicySubscriber>> PolicySubscriber::start(const SubscriberConfig& cfg, ModelSlot& slot,
+                                                                  std::function<void(const PolicyEvent&)> on_event) {
+  std::unique_ptr<PolicySubscriber> s(new PolicySubscriber(cfg, slot, std::move(on_event)));
+  auto p = make_participant(cfg.domain);
+  if (!p.ok()) return p.status();
+  s->participant_ = std::move(p).value();
+  auto topic = make_topic(s->participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state);
+  if (!topic.ok()) return topic.status();
+  s->policy_topic_ = std::move(topic).value();
+  auto reader = make_reader(s->participant_, s->policy_topic_, TopicKind::latest_state);
+  if (!reader.ok()) return reader.status();
+  s->reader_ = std::move(reader).value();
+  auto st = make_topic(s->participant_, &agv_msg_VehicleStatus_desc, kVehicleTopic, TopicKind::latest_state);
+  if (!st.ok()) return st.status();
+  s->status_topic_ = std::move(st).value();
+  auto sw = make_writer(s->participant_, s->status_topic_, TopicKind::latest_state);
+  if (!sw.ok()) return sw.status();
+  s->status_writer_ = std::move(sw).value();
+  auto ws = make_entity(dds_create_waitset(s->participant_.get()), "create waitset");
+  auto guard = make_entity(dds_create_guardcondition(s->participant_.get()), "create guard condition");
+  auto rc = make_entity(dds_create_readcondition(s->reader_.get(), DDS_ANY_STATE), "create read condition");
+  if (!ws.ok() || !guard.ok() || !rc.ok()) return Status{StatusCode::io_error, "cannot create the subscriber's waitset"};
+  s->waitset_ = std::move(ws).value();
+  s->guard_ = std::move(guard).value();
+  s->readcond_ = std::move(rc).value();
+  if (Status a = dds_status(dds_waitset_attach(s->waitset_.get(), s->readcond_.get(), 0), "attach"); !a.ok()) return a;
+  if (Status a = dds_status(dds_waitset_attach(s->waitset_.get(), s->guard_.get(), 1), "attach"); !a.ok()) return a;
+  s->publish_status(nullptr);
+  s->thread_ = std::thread([p = s.get()] { p->loop(); });
+  return s;
+}
+
+PolicySubscriber::~PolicySubscriber() {
+  stop_.store(true);
+  if (guard_) dds_set_guardcondition(guard_.get(), true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void PolicySubscriber::loop() {
+  while (!stop_.load()) {
+    dds_waitset_wait(waitset_.get(), nullptr, 0, DDS_MSECS(500));
+    if (stop_.load()) break;
+    void* samples[4] = {nullptr, nullptr, nullptr, nullptr};
+    dds_sample_info_t infos[4];
+    const int n = dds_take(reader_.get(), samples, infos, 4, 4);
+    for (int i = 0; i < n; ++i)
+      if (infos[i].valid_data) handle(*static_cast<const agv_msg_PolicyUpdate*>(samples[i]));
+    if (n > 0) dds_return_loan(reader_.get(), samples, n);
+    slot_.reclaim();
+  }
+}
+
+void PolicySubscriber::handle(const agv_msg_PolicyUpdate& m) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PolicyMessage msg;
+  msg.header.model_id = read_string(m.model_id, sizeof m.model_id);
+  msg.header.version = m.version;
+  msg.header.state_spec_hash = read_string(m.state_spec_hash, sizeof m.state_spec_hash);
+  std::memcpy(msg.header.digest.data(), m.sha256, 32);
+  msg.header.key_id = read_string(m.key_id, sizeof m.key_id);
+  std::memcpy(msg.signature.data(), m.signature, 64);
+  msg.onnx = {m.onnx._buffer, m.onnx._length};
+  VerifyResult r = verify_policy(msg, slot_.model_version(), cfg_.verifier);
+  PolicyEvent ev;
+  ev.version = m.version;
+  ev.model_id = msg.header.model_id;
+  if (auto* entry = std::get_if<std::unique_ptr<SlotEntry>>(&r)) {
+    slot_.publish(std::move(*entry));
+    ev.accepted = true;
+    accepted_.fetch_add(1);
+  } else {
+    const Rejection& rej = std::get<Rejection>(r);
+    ev.reason = rej.reason;
+    ev.detail = rej.detail;
+    rejected_.fetch_add(1);
+  }
+  ev.verify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  publish_status(ev.accepted ? nullptr : &ev);
+  if (on_event_) on_event_(ev);
+}
+
+void PolicySubscriber::publish_status(const PolicyEvent* last_rejection) {
+  if (last_rejection) {
+    last_reason_ = to_string(last_rejection->reason);
+    last_detail_ = last_rejection->detail;
+  }
+  agv_msg_VehicleStatus s{};
+  copy_string(s.vehicle_id, sizeof s.vehicle_id, cfg_.vehicle_id);
+  s.model_version = slot_.model_version();
+  s.accepted = accepted_.load();
+  s.rejected = rejected_.load();
+  copy_string(s.last_rejection_reason, sizeof s.last_rejection_reason, last_reason_);
+  copy_string(s.last_rejection_detail, sizeof s.last_rejection_detail, last_detail_);
+  dds_write(status_writer_.get(), &s);
+}
+
+}  // namespace agv::dds

@@ -1,0 +1,64 @@
+#include "agv/dds/policy_verifier.hpp"
+
+#include "agv/model_contract.hpp"
+
+namespace agv::dds {
+
+const char* to_string(RejectReason r) {
+  switch (r) {
+    case RejectReason::too_large: return "too_large";
+    case RejectReason::bad_hash: return "bad_hash";
+    case RejectReason::unsigned_or_unknown_key: return "unsigned_or_unknown_key";
+    case RejectReason::bad_signature: return "bad_signature";
+    case RejectReason::downgrade: return "downgrade";
+    case RejectReason::spec_mismatch: return "spec_mismatch";
+    case RejectReason::invalid_model: return "invalid_model";
+    case RejectReason::non_finite_weights: return "non_finite_weights";
+    case RejectReason::self_test_failed: return "self_test_failed";
+  }
+  return "unknown";
+}
+
+VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_version, const VerifierConfig& cfg) {
+  const PolicyHeader& h = msg.header;
+  if (msg.onnx.size() > cfg.max_model_bytes)
+    return Rejection{RejectReason::too_large, std::to_string(msg.onnx.size()) + " bytes exceed " + std::to_string(cfg.max_model_bytes)};
+  if (sha256(msg.onnx) != h.digest) return Rejection{RejectReason::bad_hash, "SHA-256 of the model bytes differs from the header"};
+  const Ed25519Key* signer = nullptr;
+  for (const auto& k : cfg.trusted)
+    if (k->key_id() == h.key_id) signer = k.get();
+  if (!signer) return Rejection{RejectReason::unsigned_or_unknown_key, "no trusted key with id '" + h.key_id + "'"};
+  if (!signer->verify(as_bytes(signed_bytes(h)), msg.signature))
+    return Rejection{RejectReason::bad_signature, "Ed25519 signature does not verify with key " + h.key_id};
+  if (h.version <= current_version)
+    return Rejection{RejectReason::downgrade, "version " + std::to_string(h.version) + " is not above " + std::to_string(current_version)};
+  if (h.state_spec_hash != hash_to_hex(cfg.planner.spec.hash()))
+    return Rejection{RejectReason::spec_mismatch, "state spec " + h.state_spec_hash + " differs from this vehicle's " +
+                                                      hash_to_hex(cfg.planner.spec.hash())};
+  LoadOptions opts;
+  opts.max_model_bytes = cfg.max_model_bytes;
+  auto model = CompiledModel::load_bytes(msg.onnx, opts);
+  if (!model.ok()) {
+    const bool nan = model.status().message().find("non-finite") != std::string::npos;
+    return Rejection{nan ? RejectReason::non_finite_weights : RejectReason::invalid_model, model.status().message()};
+  }
+  if (Status s = check_model_contract(**model, cfg.planner.spec, cfg.planner.action); !s.ok())
+    return Rejection{RejectReason::spec_mismatch, s.message()};
+  if (Status s = run_golden_self_test(*model); !s.ok()) return Rejection{RejectReason::self_test_failed, s.message()};
+  auto planner = Planner::create(*model, cfg.planner);
+  if (!planner.ok()) return Rejection{RejectReason::invalid_model, planner.status().message()};
+  return std::make_unique<SlotEntry>(SlotEntry{h.version, *model, std::move(planner).value(), 0});
+}
+
+Result<PolicyMessage> sign_policy(std::string model_id, std::uint64_t version, std::span<const std::uint8_t> onnx,
+                                  const Ed25519Key& key, const StateSpec& spec) {
+  PolicyMessage m;
+  m.header = {std::move(model_id), version, hash_to_hex(spec.hash()), sha256(onnx), key.key_id()};
+  auto sig = key.sign(as_bytes(signed_bytes(m.header)));
+  if (!sig.ok()) return sig.status();
+  m.signature = *sig;
+  m.onnx = onnx;
+  return m;
+}
+
+}  // namespace agv::dds

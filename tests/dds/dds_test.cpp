@@ -1,0 +1,293 @@
+// Hot-push of signed policy updates: the verifier on every kind of bad
+// update, the model slot under concurrent swaps, and real Cyclone DDS
+// participants on loopback (a random domain per test).
+#include <gtest/gtest.h>
+#include <onnx/onnx_pb.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+#include "agv/dds/policy_publisher.hpp"
+#include "agv/dds/policy_subscriber.hpp"
+#include "export/actor_export.hpp"
+
+namespace agv::dds {
+namespace {
+
+// An actor that always picks tentacle k (straight-ahead family), so each
+// model is recognizable by its decisions.
+std::string actor_bytes(int k, std::int64_t version, float nan_at = 0.0f) {
+  exporter::ActorExport a;
+  std::vector<float> out(a.action.size());
+  const TentacleFamily fam{0.5 * (a.action.r_min_lo + a.action.r_min_hi), 0.5 * (a.action.rho_lo + a.action.rho_hi), 15};
+  encode_action(fam, k, false, a.action, out);
+  exporter::DenseLayer L;
+  L.weight = Eigen::MatrixXf::Zero(a.action.size(), a.spec.size());
+  L.bias = Eigen::Map<Eigen::VectorXf>(out.data(), static_cast<Eigen::Index>(out.size()));
+  L.activation = exporter::Activation::none;
+  if (nan_at != 0.0f) L.weight(0, 0) = std::nanf("");
+  a.layers = {L};
+  a.model_version = version;
+  exporter::MlpModel m;
+  auto bytes = exporter::export_actor(a);
+  if (nan_at == 0.0f) return *bytes;
+  // export_actor computes a NaN golden pair; write the raw MLP instead.
+  m.layers = a.layers;
+  return *exporter::mlp_to_onnx(m);
+}
+
+std::unique_ptr<SlotEntry> entry_for(const std::string& bytes, std::uint64_t version) {
+  auto model = CompiledModel::load_bytes(as_bytes(bytes));
+  auto planner = Planner::create(*model, PlannerConfig{});
+  return std::make_unique<SlotEntry>(SlotEntry{version, *model, std::move(planner).value(), 0});
+}
+
+struct Keys {
+  std::shared_ptr<Ed25519Key> trusted = std::make_shared<Ed25519Key>(Ed25519Key::generate().value());
+  Ed25519Key stranger = Ed25519Key::generate().value();
+};
+
+VerifierConfig verifier_for(const Keys& k) {
+  VerifierConfig v;
+  v.trusted.push_back(k.trusted);
+  return v;
+}
+
+RejectReason rejection(const VerifyResult& r) {
+  EXPECT_TRUE(std::holds_alternative<Rejection>(r)) << "expected a rejection";
+  return std::holds_alternative<Rejection>(r) ? std::get<Rejection>(r).reason : RejectReason::invalid_model;
+}
+
+TEST(PolicyVerifier, AcceptsAGoodUpdate) {
+  Keys k;
+  const std::string bytes = actor_bytes(3, 2);
+  auto msg = sign_policy("agv_actor", 2, as_bytes(bytes), *k.trusted, StateSpec{});
+  ASSERT_TRUE(msg.ok());
+  VerifyResult r = verify_policy(*msg, 1, verifier_for(k));
+  ASSERT_TRUE(std::holds_alternative<std::unique_ptr<SlotEntry>>(r)) << to_string(std::get<Rejection>(r).reason);
+  EXPECT_EQ(std::get<std::unique_ptr<SlotEntry>>(r)->model_version, 2u);
+}
+
+TEST(PolicyVerifier, RefusesEveryKindOfBadUpdate) {
+  Keys k;
+  const VerifierConfig v = verifier_for(k);
+  const StateSpec spec;
+  const std::string bytes = actor_bytes(3, 5);
+  const PolicyMessage good = *sign_policy("agv_actor", 5, as_bytes(bytes), *k.trusted, spec);
+
+  std::string tampered = bytes;
+  tampered[tampered.size() / 2] ^= 0x20;
+  PolicyMessage t = good;
+  t.onnx = as_bytes(tampered);
+  EXPECT_EQ(rejection(verify_policy(t, 1, v)), RejectReason::bad_hash);
+
+  PolicyMessage rehashed = t;  // the attacker fixes the digest but cannot re-sign
+  rehashed.header.digest = sha256(rehashed.onnx);
+  EXPECT_EQ(rejection(verify_policy(rehashed, 1, v)), RejectReason::bad_signature);
+
+  PolicyMessage unsigned_msg = good;
+  unsigned_msg.header.key_id = "";
+  unsigned_msg.signature = {};
+  EXPECT_EQ(rejection(verify_policy(unsigned_msg, 1, v)), RejectReason::unsigned_or_unknown_key);
+
+  const PolicyMessage by_stranger = *sign_policy("agv_actor", 5, as_bytes(bytes), k.stranger, spec);
+  EXPECT_EQ(rejection(verify_policy(by_stranger, 1, v)), RejectReason::unsigned_or_unknown_key);
+
+  PolicyMessage forged = by_stranger;  // claims the trusted key id
+  forged.header.key_id = k.trusted->key_id();
+  EXPECT_EQ(rejection(verify_policy(forged, 1, v)), RejectReason::bad_signature);
+
+  EXPECT_EQ(rejection(verify_policy(good, 5, v)), RejectReason::downgrade);  // replay of the current version
+  EXPECT_EQ(rejection(verify_policy(good, 9, v)), RejectReason::downgrade);
+
+  StateSpec other;
+  other.sectors = 16;
+  const PolicyMessage wrong_spec = *sign_policy("agv_actor", 6, as_bytes(bytes), *k.trusted, other);
+  EXPECT_EQ(rejection(verify_policy(wrong_spec, 1, v)), RejectReason::spec_mismatch);
+
+  const std::string nan_bytes = actor_bytes(3, 7, 1.0f);
+  const PolicyMessage nan = *sign_policy("agv_actor", 7, as_bytes(nan_bytes), *k.trusted, spec);
+  EXPECT_EQ(rejection(verify_policy(nan, 1, v)), RejectReason::non_finite_weights);
+
+  const std::string truncated = bytes.substr(0, bytes.size() / 3);
+  const PolicyMessage cut = *sign_policy("agv_actor", 8, as_bytes(truncated), *k.trusted, spec);
+  EXPECT_EQ(rejection(verify_policy(cut, 1, v)), RejectReason::invalid_model);
+
+  // Signed and well-formed, but its golden pair does not reproduce.
+  onnx::ModelProto p;
+  ASSERT_TRUE(p.ParseFromString(bytes));
+  for (auto& m : *p.mutable_metadata_props())
+    if (m.key() == "agv.golden_output") m.set_value("0.9,0.9,0.9,0.9");
+  std::string bad_golden;
+  p.SerializeToString(&bad_golden);
+  const PolicyMessage golden = *sign_policy("agv_actor", 9, as_bytes(bad_golden), *k.trusted, spec);
+  EXPECT_EQ(rejection(verify_policy(golden, 1, v)), RejectReason::self_test_failed);
+
+  VerifierConfig small = v;
+  small.max_model_bytes = 100;
+  EXPECT_EQ(rejection(verify_policy(good, 1, small)), RejectReason::too_large);
+}
+
+TEST(Ed25519, KeysRoundTripThroughPem) {
+  const auto key = Ed25519Key::generate().value();
+  const std::string prefix = ::testing::TempDir() + "/agv_key_" + std::to_string(getpid());
+  ASSERT_TRUE(key.save(prefix + ".key", prefix + ".pub").ok());
+  auto pub = Ed25519Key::load_public_pem(prefix + ".pub");
+  auto priv = Ed25519Key::load_private_pem(prefix + ".key");
+  ASSERT_TRUE(pub.ok() && priv.ok());
+  EXPECT_EQ(pub->key_id(), key.key_id());
+  EXPECT_EQ(pub->key_id().size(), 16u);
+  const std::string msg = "hello";
+  const Signature sig = *priv->sign(as_bytes(msg));
+  EXPECT_TRUE(pub->verify(as_bytes(msg), sig));
+  EXPECT_FALSE(pub->verify(as_bytes(std::string("hellp")), sig));
+  EXPECT_FALSE(pub->sign(as_bytes(msg)).ok());  // a public key cannot sign
+  EXPECT_FALSE(Ed25519Key::load_public_pem(prefix + ".key").ok());
+  EXPECT_FALSE(Ed25519Key::load_private_pem("/etc/hostname").ok());
+}
+
+// Decisions in a tight loop while 100 models are swapped in: every decision
+// must equal the decision of exactly one model (no torn reads), and retired
+// models are reclaimed.
+TEST(ModelSlot, NoTornDecisionsUnderHundredSwaps) {
+  const std::vector<Vec2> pts{{0, 0}, {20, 0}};
+  const GlobalPath path = *GlobalPath::create(pts, 2.0);
+  std::vector<float> scan(StateSpec{}.laser.beams, std::numeric_limits<float>::infinity());
+  // Tentacle k is what model k % 15 decides; its curvature identifies it.
+  ModelSlot slot(entry_for(actor_bytes(0, 0), 0));
+  std::vector<std::unique_ptr<SlotEntry>> pending;
+  for (int v = 1; v <= 100; ++v) pending.push_back(entry_for(actor_bytes(v % 15, v), v));
+  std::atomic<bool> done{false};
+  std::atomic<long> decisions{0}, torn{0};
+  std::thread control([&] {
+    while (!done.load()) {
+      SlotEntry* e = slot.acquire();
+      const Decision d = e->planner.decide(scan, {2, 0, 0}, path, 0.5, -1);
+      const int expected = static_cast<int>(e->model_version % 15);
+      if (d.action.k != expected) torn.fetch_add(1);
+      decisions.fetch_add(1);
+    }
+  });
+  for (auto& p : pending) {
+    slot.publish(std::move(p));
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    slot.reclaim();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  done.store(true);
+  control.join();
+  slot.reclaim();
+  EXPECT_EQ(torn.load(), 0);
+  EXPECT_GT(decisions.load(), 100);
+  EXPECT_EQ(slot.model_version(), 100u);
+  EXPECT_LE(slot.retired(), 1u);  // all but possibly the last one freed
+}
+
+// --- real participants on loopback -------------------------------------------
+
+struct DdsFixture : ::testing::Test {
+  dds_domainid_t domain = 0;
+  void SetUp() override {
+    setenv("CYCLONEDDS_URI", "file://" AGV_PROTO_DIR "/cyclonedds-loopback.xml", 1);
+    domain = static_cast<dds_domainid_t>(1 + (getpid() * 7 + ++counter * 13) % 200);
+  }
+  static inline int counter = 0;
+};
+
+struct EventLog {
+  std::mutex mu;
+  std::vector<PolicyEvent> events;
+  void add(const PolicyEvent& e) {
+    std::lock_guard<std::mutex> lock(mu);
+    events.push_back(e);
+  }
+  bool wait_for(std::size_t n, double seconds) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (events.size() >= n) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+};
+
+TEST_F(DdsFixture, LateJoiningVehicleGetsTheNewestModelAndRefusesBadOnes) {
+  Keys k;
+  auto pub = PolicyPublisher::create(domain);
+  ASSERT_TRUE(pub.ok()) << pub.status().to_string();
+  const std::string v1 = actor_bytes(2, 1), v2 = actor_bytes(4, 2);
+  ASSERT_TRUE(pub->publish("agv_actor", 1, as_bytes(v1), *k.trusted, StateSpec{}).ok());
+  ASSERT_TRUE(pub->publish("agv_actor", 2, as_bytes(v2), *k.trusted, StateSpec{}).ok());
+
+  // The vehicle starts after both were written: transient-local, keep-last 1.
+  ModelSlot slot(entry_for(actor_bytes(0, 0), 0));
+  EventLog log;
+  SubscriberConfig sc;
+  sc.domain = domain;
+  sc.verifier = verifier_for(k);
+  auto sub = PolicySubscriber::start(sc, slot, [&](const PolicyEvent& e) { log.add(e); });
+  ASSERT_TRUE(sub.ok()) << sub.status().to_string();
+  ASSERT_TRUE(log.wait_for(1, 10.0)) << "no model arrived";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(log.events.size(), 1u);
+  EXPECT_TRUE(log.events[0].accepted);
+  EXPECT_EQ(log.events[0].version, 2u);
+  EXPECT_EQ(slot.model_version(), 2u);
+
+  // A tampered update: refused with its reason, the vehicle keeps version 2.
+  std::string tampered = actor_bytes(6, 3);
+  PolicyMessage t = *sign_policy("agv_actor", 3, as_bytes(tampered), *k.trusted, StateSpec{});
+  tampered[100] ^= 1;
+  t.onnx = as_bytes(tampered);
+  ASSERT_TRUE(pub->publish_raw(t).ok());
+  ASSERT_TRUE(log.wait_for(2, 10.0));
+  EXPECT_FALSE(log.events[1].accepted);
+  EXPECT_EQ(log.events[1].reason, RejectReason::bad_hash);
+  // A downgrade.
+  ASSERT_TRUE(pub->publish("agv_actor", 1, as_bytes(v1), *k.trusted, StateSpec{}).ok());
+  ASSERT_TRUE(log.wait_for(3, 10.0));
+  EXPECT_EQ(log.events[2].reason, RejectReason::downgrade);
+  EXPECT_EQ(slot.model_version(), 2u);
+  EXPECT_EQ((*sub)->rejected(), 2u);
+
+  // The trainer restarts (a new participant): vehicles carry on and take its next model.
+  pub = Status{StatusCode::internal, "gone"};
+  auto restarted = PolicyPublisher::create(domain);
+  ASSERT_TRUE(restarted.ok());
+  ASSERT_TRUE(restarted->publish("agv_actor", 4, as_bytes(actor_bytes(8, 4)), *k.trusted, StateSpec{}).ok());
+  ASSERT_TRUE(log.wait_for(4, 10.0));
+  EXPECT_TRUE(log.events[3].accepted);
+  EXPECT_EQ(slot.model_version(), 4u);
+}
+
+TEST_F(DdsFixture, UnsignedAndWrongSpecUpdatesOverTheWire) {
+  Keys k;
+  auto pub = PolicyPublisher::create(domain);
+  ASSERT_TRUE(pub.ok());
+  ModelSlot slot(entry_for(actor_bytes(0, 0), 0));
+  EventLog log;
+  SubscriberConfig sc;
+  sc.domain = domain;
+  sc.verifier = verifier_for(k);
+  auto sub = PolicySubscriber::start(sc, slot, [&](const PolicyEvent& e) { log.add(e); });
+  ASSERT_TRUE(sub.ok());
+  ASSERT_TRUE(pub->wait_for_readers(1, 10.0));
+  ASSERT_TRUE(pub->publish("agv_actor", 5, as_bytes(actor_bytes(1, 5)), k.stranger, StateSpec{}).ok());
+  ASSERT_TRUE(log.wait_for(1, 10.0));
+  StateSpec other;
+  other.lookahead = 2.0;
+  ASSERT_TRUE(pub->publish("agv_actor", 6, as_bytes(actor_bytes(1, 6)), *k.trusted, other).ok());
+  ASSERT_TRUE(log.wait_for(2, 10.0));
+  EXPECT_EQ(log.events[0].reason, RejectReason::unsigned_or_unknown_key);
+  EXPECT_EQ(log.events[1].reason, RejectReason::spec_mismatch);
+  EXPECT_EQ(slot.model_version(), 0u);
+}
+
+}  // namespace
+}  // namespace agv::dds
