@@ -30,6 +30,11 @@ if(AGV_BUILD_TRAINER)
   target_compile_definitions(agv_dds_tests PRIVATE AGV_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto")
   gtest_discover_tests(agv_dds_tests PROPERTIES TIMEOUT 60)
 
+  add_test(NAME dds.trainer_hot_pushes_to_a_running_vehicle
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/hot_push_test.sh $<TARGET_FILE:agv> ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:make_test_actor>)
+  set_tests_properties(dds.trainer_hot_pushes_to_a_running_vehicle PROPERTIES TIMEOUT 120)
+
   add_executable(make_test_actor tools/make_test_actor.cpp)
   target_link_libraries(make_test_actor PRIVATE agv_export)
   # Vehicle software's view: install, find_package(agv_runtime), build the example.

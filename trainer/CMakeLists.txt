@@ -56,6 +56,7 @@ add_executable(agv
   cli/onnx_command.cpp
   cli/train_command.cpp
   cli/eval_command.cpp
+  cli/dds_commands.cpp
   bench/sim_bench.cpp
   bench/runtime_bench.cpp
   bench/learner_bench.cpp
@@ -63,5 +64,5 @@ add_executable(agv
 )
 target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
                                        AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(agv PRIVATE agv_learn agv_sim agv_viz agv_export CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
+target_link_libraries(agv PRIVATE agv_runtime_dds agv_learn agv_sim agv_viz agv_export CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -14,5 +14,8 @@ Runner add_bench_command(CLI::App& app);
 Runner add_onnx_command(CLI::App& app);
 Runner add_train_command(CLI::App& app);
 Runner add_eval_command(CLI::App& app);
+Runner add_keygen_command(CLI::App& app);
+Runner add_push_command(CLI::App& app);
+Runner add_vehicle_command(CLI::App& app);
 
 }  // namespace agv::cli

@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
   add(agv::cli::add_onnx_command);
   add(agv::cli::add_train_command);
   add(agv::cli::add_eval_command);
+  add(agv::cli::add_keygen_command);
+  add(agv::cli::add_push_command);
+  add(agv::cli::add_vehicle_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

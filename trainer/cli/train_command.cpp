@@ -1,10 +1,13 @@
 // agv train: the training service (see learn/trainer.hpp).
 #include <csignal>
+#include <fstream>
+#include <optional>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "agv/dds/policy_publisher.hpp"
 #include "learn/trainer.hpp"
 
 namespace agv::cli {
@@ -18,6 +21,8 @@ struct TrainArgs {
   double minutes = -1;
   long seed = -1;
   bool resume = false, json = false;
+  std::string publish_key, model_id = "agv_actor";
+  int domain = 0;
 };
 
 extern "C" void request_stop(int) { learn::g_stop_requested.store(true); }
@@ -37,7 +42,33 @@ int run_train(const TrainArgs& a) {
   opts.resume = a.resume;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  auto summary = learn::train(*cfg, opts, [](const learn::ExportedModel&) {});
+  // Hot-push: every export is signed and published on agv/policy.
+  std::optional<dds::PolicyPublisher> publisher;
+  std::optional<dds::Ed25519Key> key;
+  if (!a.publish_key.empty()) {
+    auto k = dds::Ed25519Key::load_private_pem(a.publish_key);
+    if (!k.ok()) {
+      std::fprintf(stderr, "agv train: %s\n", k.status().message().c_str());
+      return 2;
+    }
+    auto p = dds::PolicyPublisher::create(a.domain);
+    if (!p.ok()) {
+      std::fprintf(stderr, "agv train: %s\n", p.status().message().c_str());
+      return 2;
+    }
+    key.emplace(std::move(k).value());
+    publisher.emplace(std::move(p).value());
+  }
+  auto on_export = [&](const learn::ExportedModel& e) {
+    if (!publisher) return;
+    std::ifstream in(e.path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    const Status s = publisher->publish(a.model_id, static_cast<std::uint64_t>(e.version), dds::as_bytes(bytes), *key, StateSpec{});
+    if (!s.ok()) std::fprintf(stderr, "\nagv train: publishing version %ld failed: %s\n", e.version, s.message().c_str());
+    (void)publisher->publish_status("trainer", static_cast<std::uint64_t>(e.updates), 0, static_cast<std::uint64_t>(e.version),
+                                    e.eval_success);
+  };
+  auto summary = learn::train(*cfg, opts, on_export);
   if (!summary.ok()) {
     std::fprintf(stderr, "agv train: %s\n", summary.status().message().c_str());
     return 2;
@@ -69,6 +100,10 @@ Runner add_train_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Override the config's seed")->check(CLI::NonNegativeNumber);
   sub->add_flag("--resume", args->resume, "Continue from OUT/checkpoint.bin");
   sub->add_flag("--json", args->json, "Print the summary as JSON");
+  sub->add_option("--publish-key", args->publish_key, "Sign every exported model with this key and hot-push it over DDS")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--domain", args->domain, "DDS domain id for --publish-key (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
+  sub->add_option("--model-id", args->model_id, "Model line published on agv/policy");
   return [args] { return run_train(*args); };
 }
 

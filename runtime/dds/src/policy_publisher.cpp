@@ -19,6 +19,12 @@ Result<PolicyPublisher> PolicyPublisher::create(dds_domainid_t domain) {
   auto w = make_writer(p.participant_, p.topic_, TopicKind::latest_state);
   if (!w.ok()) return w.status();
   p.writer_ = std::move(w).value();
+  auto st = make_topic(p.participant_, &agv_msg_TrainerStatus_desc, kTrainerTopic, TopicKind::latest_state);
+  if (!st.ok()) return st.status();
+  p.status_topic_ = std::move(st).value();
+  auto sw = make_writer(p.participant_, p.status_topic_, TopicKind::latest_state);
+  if (!sw.ok()) return sw.status();
+  p.status_writer_ = std::move(sw).value();
   return p;
 }
 
@@ -47,6 +53,17 @@ Status PolicyPublisher::publish_raw(const PolicyMessage& msg, int retries) {
     if (rc != DDS_RETCODE_TIMEOUT) break;
   }
   return dds_status(rc, "write policy update");
+}
+
+Status PolicyPublisher::publish_status(const std::string& trainer_id, std::uint64_t updates, std::uint64_t env_steps,
+                                       std::uint64_t model_version, double eval_success) {
+  agv_msg_TrainerStatus s{};
+  std::strncpy(s.trainer_id, trainer_id.c_str(), sizeof s.trainer_id - 1);
+  s.updates = updates;
+  s.env_steps = env_steps;
+  s.model_version = model_version;
+  s.eval_success = eval_success;
+  return dds_status(dds_write(status_writer_.get(), &s), "write trainer status");
 }
 
 bool PolicyPublisher::wait_for_readers(int count, double timeout_s) const {

@@ -18,12 +18,15 @@ class PolicyPublisher {
                  const StateSpec& spec, int retries = 5);
   // Publishes a message as given (tests use it to send tampered updates).
   Status publish_raw(const PolicyMessage& msg, int retries = 5);
+  // The trainer's progress on agv/trainer (latest state per trainer id).
+  Status publish_status(const std::string& trainer_id, std::uint64_t updates, std::uint64_t env_steps, std::uint64_t model_version,
+                        double eval_success);
   // Waits until at least `count` readers have matched (or the timeout).
   bool wait_for_readers(int count, double timeout_s) const;
 
  private:
   PolicyPublisher() = default;
-  Entity participant_, topic_, writer_;
+  Entity participant_, topic_, writer_, status_topic_, status_writer_;
 };
 
 }  // namespace agv::dds

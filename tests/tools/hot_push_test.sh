@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# End to end over real DDS on loopback: a trainer hot-pushes each export to a
+# running vehicle; a tampered and an unsigned push are refused with reasons;
+# the vehicle keeps driving throughout. (Tampered bytes, downgrades and the
+# other reasons are covered over the wire by agv_dds_tests.)
+set -euo pipefail
+agv="$1"; src="$2"; make_actor="$3"
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+export CYCLONEDDS_URI="file://$src/proto/cyclonedds-loopback.xml"
+domain=$(( (RANDOM % 200) + 1 ))
+"$agv" keygen --out "$work/trainer" >/dev/null
+"$agv" keygen --out "$work/intruder" >/dev/null
+"$make_actor" "$work/start.onnx"
+"$agv" vehicle --scenario random --model "$work/start.onnx" --trust "$work/trainer.pub" --domain "$domain" --seconds 40 --json --realtime \
+  > "$work/vehicle.jsonl" 2>"$work/vehicle.err" &
+vehicle=$!
+sleep 1
+# Train briefly with the tiny config: an export (and a push) every 50 updates.
+"$agv" train --config "$src/tests/learn/tiny.yaml" --out "$work/run" --threads 1 --steps 150 \
+  --publish-key "$work/trainer.key" --domain "$domain" >/dev/null 2>&1
+# An update signed by a key the vehicle does not trust.
+"$agv" push "$work/run/actor.onnx" --key "$work/intruder.key" --domain "$domain" --version 1000 --wait 1 >/dev/null
+sleep 2
+kill -TERM $vehicle
+wait $vehicle || true
+grep -v "\"event\":\"episode\"" "$work/vehicle.jsonl"
+accepted=$(grep -c '"event":"model_accepted"' "$work/vehicle.jsonl" || true)
+rejected_key=$(grep -c '"reason":"unsigned_or_unknown_key"' "$work/vehicle.jsonl" || true)
+episodes=$(grep -c '"event":"episode"' "$work/vehicle.jsonl" || true)
+echo "accepted=$accepted rejected_unknown_key=$rejected_key episodes=$episodes"
+# The vehicle starts on a version-1 model, so the run's version 1 is a
+# downgrade; versions 2 and 3 are taken.
+[ "$accepted" -ge 2 ]
+grep -q '"reason":"downgrade"' "$work/vehicle.jsonl"
+[ "$rejected_key" -ge 1 ]      # the intruder's update is refused
+grep -q '"event":"stopped"' "$work/vehicle.jsonl"
+grep '"event":"stopped"' "$work/vehicle.jsonl" | grep -q '"model_version":3'

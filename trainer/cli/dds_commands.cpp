@@ -1,0 +1,229 @@
+// The DDS front door: agv keygen, agv push, agv vehicle.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "agv/dds/policy_publisher.hpp"
+#include "agv/dds/policy_subscriber.hpp"
+#include "cli/commands.hpp"
+#include "cli/scenario_arg.hpp"
+#include "eval/evaluation.hpp"
+#include "sim/random_scenario.hpp"
+
+namespace agv::cli {
+namespace {
+
+int fail(const char* cmd, const Status& s) {
+  std::fprintf(stderr, "agv %s: %s\n", cmd, s.message().c_str());
+  return 2;
+}
+
+Result<std::string> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status{StatusCode::io_error, "cannot open '" + path + "'"};
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// --- keygen -------------------------------------------------------------------
+
+struct KeygenArgs {
+  std::string out;
+};
+
+int run_keygen(const KeygenArgs& a) {
+  auto key = dds::Ed25519Key::generate();
+  if (!key.ok()) return fail("keygen", key.status());
+  std::string private_path = a.out, public_path = a.out;
+  private_path += ".key";
+  public_path += ".pub";
+  if (Status s = key->save(private_path, public_path); !s.ok()) return fail("keygen", s);
+  ::chmod(private_path.c_str(), 0600);
+  std::printf("wrote %s.key (private, keep it on the trainer) and %s.pub (give it to vehicles); key id %s\n", a.out.c_str(),
+              a.out.c_str(), key->key_id().c_str());
+  return 0;
+}
+
+// --- push ---------------------------------------------------------------------
+
+struct PushArgs {
+  std::string model, key, model_id = "agv_actor";
+  long version = -1;
+  int domain = 0;
+  double wait = 5.0;
+};
+
+int run_push(const PushArgs& a) {
+  auto bytes = read_file(a.model);
+  if (!bytes.ok()) return fail("push", bytes.status());
+  auto model = CompiledModel::load_bytes(dds::as_bytes(*bytes));
+  if (!model.ok()) return fail("push", Status{model.status().code(), a.model + ": " + model.status().message()});
+  long version = a.version;
+  if (version < 0) {
+    const auto it = (*model)->metadata().find("agv.model_version");
+    if (it == (*model)->metadata().end()) return fail("push", {StatusCode::invalid_argument, "the model has no agv.model_version; pass --version"});
+    version = std::atol(it->second.c_str());
+  }
+  auto key = dds::Ed25519Key::load_private_pem(a.key);
+  if (!key.ok()) return fail("push", key.status());
+  auto pub = dds::PolicyPublisher::create(a.domain);
+  if (!pub.ok()) return fail("push", pub.status());
+  // Give vehicles a moment to match; late joiners get it anyway (transient-local)
+  // for as long as this writer lives, which is why we linger before exiting.
+  pub->wait_for_readers(1, a.wait);
+  if (Status s = pub->publish(a.model_id, static_cast<std::uint64_t>(version), dds::as_bytes(*bytes), *key, StateSpec{}); !s.ok())
+    return fail("push", s);
+  std::this_thread::sleep_for(std::chrono::duration<double>(a.wait));
+  std::printf("published %s version %ld (%zu bytes) on domain %d, signed by key %s\n", a.model_id.c_str(), version, bytes->size(),
+              a.domain, key->key_id().c_str());
+  return 0;
+}
+
+// --- vehicle ------------------------------------------------------------------
+
+struct VehicleArgs {
+  std::string scenario = "random", model = std::string(AGV_SOURCE_DIR) + "/models/agv_actor.onnx", vehicle_id = "vehicle-1";
+  std::vector<std::string> trust;
+  int domain = 0;
+  double seconds = 30.0;
+  bool realtime = false, json = false, shield = true;
+  std::uint64_t seed = 1;
+};
+
+std::atomic<bool> g_vehicle_stop{false};
+extern "C" void vehicle_stop(int) { g_vehicle_stop.store(true); }
+
+struct Printer {
+  std::mutex mu;
+  bool json;
+  void event(const nlohmann::json& j) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (json) std::cout << j.dump() << std::endl;
+    else std::cout << j["event"].get<std::string>() << " " << j.dump() << std::endl;
+  }
+};
+
+int run_vehicle(const VehicleArgs& a) {
+  PlannerConfig pc;
+  pc.shield.enabled = a.shield;
+  auto model = CompiledModel::load_file(a.model);
+  if (!model.ok()) return fail("vehicle", model.status());
+  auto planner = Planner::create(*model, pc);
+  if (!planner.ok()) return fail("vehicle", planner.status());
+  const auto version_it = (*model)->metadata().find("agv.model_version");
+  const std::uint64_t initial_version = version_it == (*model)->metadata().end() ? 0 : std::stoull(version_it->second);
+  dds::ModelSlot slot(std::make_unique<dds::SlotEntry>(dds::SlotEntry{initial_version, *model, std::move(planner).value(), 0}));
+
+  dds::SubscriberConfig sc;
+  sc.domain = a.domain;
+  sc.vehicle_id = a.vehicle_id;
+  sc.verifier.planner = pc;
+  for (const std::string& path : a.trust) {
+    auto key = dds::Ed25519Key::load_public_pem(path);
+    if (!key.ok()) return fail("vehicle", key.status());
+    sc.verifier.trusted.push_back(std::make_shared<dds::Ed25519Key>(std::move(key).value()));
+  }
+  Printer out{{}, a.json};
+  auto sub = dds::PolicySubscriber::start(sc, slot, [&](const dds::PolicyEvent& e) {
+    nlohmann::json j = {{"event", e.accepted ? "model_accepted" : "model_rejected"}, {"version", e.version}, {"model_id", e.model_id},
+                        {"verify_ms", e.verify_ms}};
+    if (!e.accepted) j["reason"] = dds::to_string(e.reason), j["detail"] = e.detail;
+    out.event(j);
+  });
+  if (!sub.ok()) return fail("vehicle", sub.status());
+  out.event({{"event", "started"}, {"vehicle_id", a.vehicle_id}, {"model_version", initial_version}, {"domain", a.domain},
+             {"trusted_keys", a.trust.size()}});
+
+  std::signal(SIGINT, vehicle_stop);
+  std::signal(SIGTERM, vehicle_stop);
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const sim::EnvConfig env_cfg;
+  std::vector<float> scan(pc.spec.laser.beams);
+  std::vector<double> latencies;
+  latencies.reserve(1 << 16);
+  std::uint64_t episode = 0;
+  while (!g_vehicle_stop.load() && elapsed() < a.seconds) {
+    auto sc_or = resolve_scenario(a.scenario, a.seed + episode);
+    if (!sc_or.ok()) return fail("vehicle", sc_or.status());
+    auto env = sim::Environment::create(*sc_or, env_cfg);
+    if (!env.ok()) return fail("vehicle", env.status());
+    std::set<std::uint64_t> versions_used;
+    latencies.clear();
+    auto next_tick = std::chrono::steady_clock::now();
+    while (env->outcome() == sim::Outcome::running && !g_vehicle_stop.load() && elapsed() < a.seconds) {
+      env->scan(scan);
+      dds::SlotEntry* e = slot.acquire();  // one model for the whole decision
+      const Decision d = e->planner.decide(scan, env->pose(), env->path(), env->speed(), env->goal_s());
+      versions_used.insert(e->model_version);
+      latencies.push_back(d.timings.total_us);
+      env->step(d.curvature, d.speed);
+      if (a.realtime) {
+        next_tick += std::chrono::milliseconds(100);
+        std::this_thread::sleep_until(next_tick);
+      }
+    }
+    std::sort(latencies.begin(), latencies.end());
+    auto pct = [&](double p) { return latencies.empty() ? 0.0 : latencies[static_cast<std::size_t>(p * (latencies.size() - 1))]; };
+    nlohmann::json j = {{"event", "episode"}, {"scenario", sc_or->name}, {"outcome", sim::to_string(env->outcome())},
+                        {"steps", env->steps()}, {"model_versions", std::vector<std::uint64_t>(versions_used.begin(), versions_used.end())},
+                        {"decision_p50_us", pct(0.5)}, {"decision_p99_us", pct(0.99)}};
+    if (env->contact()) j["collision"] = {{"with", env->contact()->with}, {"x", env->contact()->at.x}, {"y", env->contact()->at.y}};
+    out.event(j);
+    ++episode;
+    if (!a.realtime && a.scenario != "random") std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  out.event({{"event", "stopped"}, {"model_version", slot.model_version()}, {"accepted", (*sub)->accepted()},
+             {"rejected", (*sub)->rejected()}, {"episodes", episode}});
+  return 0;
+}
+
+}  // namespace
+
+Runner add_keygen_command(CLI::App& app) {
+  auto args = std::make_shared<KeygenArgs>();
+  CLI::App* sub = app.add_subcommand("keygen", "Make an Ed25519 key pair for signing policy updates");
+  sub->add_option("--out", args->out, "Writes OUT.key (private) and OUT.pub (public)")->required();
+  return [args] { return run_keygen(*args); };
+}
+
+Runner add_push_command(CLI::App& app) {
+  auto args = std::make_shared<PushArgs>();
+  CLI::App* sub = app.add_subcommand("push", "Publish an ONNX actor to vehicles over DDS, signed");
+  sub->add_option("model", args->model, "ONNX actor")->required()->check(CLI::ExistingFile);
+  sub->add_option("--key", args->key, "Private key (agv keygen)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--version", args->version, "Model version (default: the model's agv.model_version)");
+  sub->add_option("--model-id", args->model_id, "Model line (the DDS instance key)");
+  sub->add_option("--domain", args->domain, "DDS domain id (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
+  sub->add_option("--wait", args->wait, "Seconds to wait for vehicles and to linger after writing")->check(CLI::Range(0.0, 3600.0));
+  return [args] { return run_push(*args); };
+}
+
+Runner add_vehicle_command(CLI::App& app) {
+  auto args = std::make_shared<VehicleArgs>();
+  CLI::App* sub = app.add_subcommand("vehicle", "A simulated vehicle: drives with agv::Planner, takes signed model updates over DDS");
+  sub->add_option("--scenario", args->scenario, "Scenario file, shipped name, or 'random' (a new one per episode)");
+  sub->add_option("--model", args->model, "The model it starts with");
+  sub->add_option("--trust", args->trust, "Trusted public key(s) (agv keygen)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--domain", args->domain, "DDS domain id (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
+  sub->add_option("--seconds", args->seconds, "Run this long")->check(CLI::PositiveNumber);
+  sub->add_option("--id", args->vehicle_id, "Vehicle id on agv/vehicle");
+  sub->add_option("--seed", args->seed, "Seed of the random scenarios");
+  sub->add_flag("--realtime", args->realtime, "Decide at 10 Hz wall clock (default: as fast as it can)");
+  sub->add_flag("!--no-shield", args->shield, "Turn the safety shield off");
+  sub->add_flag("--json", args->json, "One JSON line per event");
+  return [args] { return run_vehicle(*args); };
+}
+
+}  // namespace agv::cli
