@@ -41,10 +41,11 @@ add_library(agv_learn
   learn/collector.cpp
   learn/checkpoint.cpp
   learn/trainer.cpp
+  net/experience_link.cpp
   eval/evaluation.cpp
 )
 target_include_directories(agv_learn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agv_learn PUBLIC agv_sim agv_export agv_viz Threads::Threads)
+target_link_libraries(agv_learn PUBLIC agv_sim agv_export agv_viz agv_runtime_dds Threads::Threads)
 target_compile_options(agv_learn PRIVATE $<$<CONFIG:Release>:-O3>)
 
 add_executable(agv
@@ -57,6 +58,7 @@ add_executable(agv
   cli/train_command.cpp
   cli/eval_command.cpp
   cli/dds_commands.cpp
+  cli/worker_command.cpp
   bench/sim_bench.cpp
   bench/runtime_bench.cpp
   bench/learner_bench.cpp

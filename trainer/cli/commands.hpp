@@ -17,5 +17,6 @@ Runner add_eval_command(CLI::App& app);
 Runner add_keygen_command(CLI::App& app);
 Runner add_push_command(CLI::App& app);
 Runner add_vehicle_command(CLI::App& app);
+Runner add_worker_command(CLI::App& app);
 
 }  // namespace agv::cli

@@ -22,7 +22,8 @@ struct TrainArgs {
   long seed = -1;
   bool resume = false, json = false;
   std::string publish_key, model_id = "agv_actor";
-  int domain = 0;
+  int domain = 0, local_workers = -1;
+  bool remote = false;
 };
 
 extern "C" void request_stop(int) { learn::g_stop_requested.store(true); }
@@ -40,6 +41,8 @@ int run_train(const TrainArgs& a) {
   opts.max_updates = a.steps;
   opts.max_minutes = a.minutes;
   opts.resume = a.resume;
+  opts.local_workers = a.local_workers;
+  opts.remote_domain = a.remote ? a.domain : -1;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   // Hot-push: every export is signed and published on agv/policy.
@@ -104,6 +107,9 @@ Runner add_train_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--domain", args->domain, "DDS domain id for --publish-key (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
   sub->add_option("--model-id", args->model_id, "Model line published on agv/policy");
+  sub->add_option("--local-workers", args->local_workers, "Worker threads here (default threads - 1; 0 with --remote-workers)")
+      ->check(CLI::Range(0, 64));
+  sub->add_flag("--remote-workers", args->remote, "Also learn from `agv worker`s publishing on --domain");
   return [args] { return run_train(*args); };
 }
 

@@ -42,10 +42,10 @@ void Collector::observe(std::size_t i, std::span<float> out) {
   (void)builder_.build({ranges_, env.pose(), env.speed(), &env.path(), env.goal_s()}, out);
 }
 
-void Collector::step(const Mlp* actor, double sigma, ReplayBuffer& replay, std::vector<EpisodeResult>& finished) {
+void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, std::vector<EpisodeResult>& finished) {
   // A = mu(S) + N, clipped to the actor's range [-1, 1] (eq. 5).
   if (actor) {
-    actor->predict(states_, actions_);
+    (*actor)(states_, actions_);
     for (Eigen::Index k = 0; k < actions_.size(); ++k)
       actions_.data()[k] = std::clamp(actions_.data()[k] + static_cast<float>(sigma * rng_.normal()), -1.0f, 1.0f);
   } else {

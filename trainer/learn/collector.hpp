@@ -2,6 +2,7 @@
 // A worker's environments: steps them in lockstep with the current actor plus
 // exploration noise (eq. 5) and inserts every transition into the replay
 // buffer. One collector per worker thread; deterministic given its seed.
+#include <functional>
 #include <vector>
 
 #include "agv/action.hpp"
@@ -24,9 +25,11 @@ class Collector {
   Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
             const ActionDecodeConfig& action, std::uint64_t seed);
 
+  // The policy: actions (A x E) for states (S x E), in [-1, 1].
+  using Actor = std::function<void(const Matrix& states, Matrix& actions)>;
   // One step of every environment. `actor` null: uniform random actions
   // (warm-up). Finished episodes are appended to `finished`.
-  void step(const Mlp* actor, double sigma, ReplayBuffer& replay, std::vector<EpisodeResult>& finished);
+  void step(const Actor* actor, double sigma, TransitionSink& sink, std::vector<EpisodeResult>& finished);
   int envs() const { return static_cast<int>(envs_.size()); }
   sim::Rng& rng() { return rng_; }
 

@@ -23,6 +23,14 @@ void ReplayBuffer::insert(const Transition& t) {
   ++inserted_;
 }
 
+void ReplayBuffer::insert_rows(std::span<const float> rows) {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (std::size_t off = 0; off + stride_ <= rows.size(); off += stride_) {
+    std::copy(rows.begin() + off, rows.begin() + off + stride_, data_.begin() + (inserted_ % capacity_) * stride_);
+    ++inserted_;
+  }
+}
+
 void ReplayBuffer::sample(int batch_size, sim::Rng& rng, Batch& out) const {
   out.s.resize(S_, batch_size);
   out.a.resize(A_, batch_size);

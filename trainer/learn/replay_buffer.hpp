@@ -28,11 +28,21 @@ struct Batch {
   Eigen::RowVectorXf r, not_terminal;
 };
 
-class ReplayBuffer {
+// Where collectors put transitions: the replay buffer, or a remote
+// worker's outbox to the trainer.
+class TransitionSink {
+ public:
+  virtual ~TransitionSink() = default;
+  virtual void insert(const Transition& t) = 0;
+};
+
+class ReplayBuffer : public TransitionSink {
  public:
   ReplayBuffer(std::size_t capacity, int state_size, int action_size);
 
-  void insert(const Transition& t);
+  void insert(const Transition& t) override;
+  // Rows laid out as (s, a, r, s', not_terminal), as experience batches carry them.
+  void insert_rows(std::span<const float> rows);
   // Uniform over what is stored; `rng` is the learner's, so a seeded run
   // samples the same indices.
   void sample(int batch_size, sim::Rng& rng, Batch& out) const;

@@ -16,6 +16,7 @@
 #include "export/actor_export.hpp"
 #include "learn/checkpoint.hpp"
 #include "learn/collector.hpp"
+#include "net/experience_link.hpp"
 #include "viz/plot_png.hpp"
 #include "viz/scene_png.hpp"
 
@@ -53,17 +54,32 @@ class Run {
     std::error_code ec;
     fs::create_directories(opts_.out_dir + "/models", ec);
     if (ec) return Status{StatusCode::io_error, "cannot create '" + opts_.out_dir + "': " + ec.message()};
-    const int workers = std::max(1, opts_.threads - 1);
+    const int workers = opts_.local_workers >= 0 ? opts_.local_workers : std::max(1, opts_.threads - 1);
+    if (workers == 0 && opts_.remote_domain < 0) return Status{StatusCode::invalid_argument, "no local and no remote workers"};
     for (int w = 0; w < workers; ++w)
       collectors_.emplace_back(cfg_.envs_per_worker, cfg_.scenarios, env_cfg_, action_, worker_seed(cfg_.seed, w));
+    if (opts_.remote_domain >= 0) {
+      auto sub = net::ExperienceSubscriber::start(opts_.remote_domain, spec_.size(), action_.size(),
+                                                  [this](std::span<const float> rows, std::uint32_t count) {
+                                                    replay_.insert_rows(rows);
+                                                    {
+                                                      std::lock_guard<std::mutex> lock(shared_.mu);
+                                                      shared_.env_steps += count;
+                                                    }
+                                                    shared_.cv.notify_all();
+                                                  });
+      if (!sub.ok()) return sub.status();
+      remote_ = std::move(sub).value();
+    }
     if (opts_.resume && fs::exists(checkpoint_path())) {
       if (Status s = restore(); !s.ok()) return s;
     }
     open_logs();
     shared_.snapshot = std::make_shared<Mlp>(learner_.actor());
     start_ = Clock::now();
-    if (opts_.threads <= 1) single_threaded();
+    if (opts_.threads <= 1 && !collectors_.empty() && !remote_) single_threaded();
     else multi_threaded();
+    remote_.reset();
     // Final export and checkpoint, also after SIGINT/SIGTERM.
     drain_episodes();
     export_and_evaluate();
@@ -103,7 +119,8 @@ class Run {
     std::vector<EpisodeResult> finished;
     const double sigma = cfg_.noise.sigma(static_cast<long>(env_steps));
     const bool warming_up = base_updates_ == 0 && env_steps < static_cast<std::uint64_t>(cfg_.warmup_steps);
-    c.step(warming_up ? nullptr : actor, sigma, replay_, finished);
+    const Collector::Actor act = [actor](const Matrix& s, Matrix& a) { actor->predict(s, a); };
+    c.step(warming_up ? nullptr : &act, sigma, replay_, finished);
     std::lock_guard<std::mutex> lock(shared_.mu);
     shared_.env_steps += static_cast<std::uint64_t>(c.envs());
     shared_.episodes.insert(shared_.episodes.end(), finished.begin(), finished.end());
@@ -363,6 +380,7 @@ class Run {
   DdpgLearner learner_;
   ReplayBuffer replay_;
   std::deque<Collector> collectors_;
+  std::unique_ptr<net::ExperienceSubscriber> remote_;
   Shared shared_;
   Batch batch_;
   UpdateStats stats_;

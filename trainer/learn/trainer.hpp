@@ -21,6 +21,8 @@ struct TrainOptions {
   double max_minutes = -1;   // stop after this much wall time (-1: no limit)
   bool resume = false;
   bool progress = true;      // a progress line on stderr
+  int local_workers = -1;    // worker threads here (-1: threads - 1, at least 1; 0: remote workers only)
+  int remote_domain = -1;    // >= 0: also learn from `agv worker`s publishing on this DDS domain
 };
 
 struct ExportedModel {
