@@ -8,7 +8,7 @@ hidden="${1:-128}"; batch="${2:-256}"
 ours=$(build/bin/agv bench learner --hidden "$hidden" --batch "$batch" --json --min-time 5 \
          --benchmark-args=--benchmark_filter=ddpg | /usr/bin/python3 -c \
          "import json,sys; print(json.load(sys.stdin)['benchmarks'][0]['updates_per_s'])")
-theirs=$(OMP_NUM_THREADS=1 /usr/bin/python3 scripts/compare/torch_ddpg_update.py --hidden "$hidden" --batch "$batch" | \
+theirs=$(OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 /usr/bin/python3 scripts/compare/torch_ddpg_update.py --hidden "$hidden" --batch "$batch" | \
          /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['updates_per_s'])")
 /usr/bin/python3 - "$ours" "$theirs" "$hidden" "$batch" <<'PY'
 import sys
