@@ -39,6 +39,10 @@ if(AGV_BUILD_TRAINER)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/remote_workers_test.sh $<TARGET_FILE:agv> ${PROJECT_SOURCE_DIR})
   set_tests_properties(dds.training_from_two_remote_workers PROPERTIES TIMEOUT 120)
 
+  add_test(NAME dds.security_keeps_unauthenticated_participants_out
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/dds_security_test.sh $<TARGET_FILE:agv> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(dds.security_keeps_unauthenticated_participants_out PROPERTIES TIMEOUT 120)
+
   add_executable(make_test_actor tools/make_test_actor.cpp)
   target_link_libraries(make_test_actor PRIVATE agv_export)
   # Vehicle software's view: install, find_package(agv_runtime), build the example.

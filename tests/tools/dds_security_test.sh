@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# DDS Security on: an authenticated trainer's update reaches an authenticated
+# vehicle; a participant without a valid identity reaches nobody, even with a
+# correctly signed model, and receives nothing from the secured trainer.
+set -euo pipefail
+agv="$1"; src="$2"
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+bash "$src/scripts/dds-security" "$work/sec" trainer vehicle-1 >/dev/null 2>&1
+"$agv" keygen --out "$work/k" >/dev/null
+domain=$(( (RANDOM % 200) + 1 ))
+plain="file://$src/proto/cyclonedds-loopback.xml"
+CYCLONEDDS_URI="file://$work/sec/vehicle-1.xml" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
+  --seconds 12 --realtime --json > "$work/secure_vehicle.jsonl" 2>&1 &
+CYCLONEDDS_URI="$plain" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
+  --seconds 12 --realtime --json > "$work/plain_vehicle.jsonl" 2>&1 &
+sleep 2
+# The intruder: no identity, but a validly signed model.
+CYCLONEDDS_URI="$plain" "$agv" push "$src/models/agv_actor.onnx" --key "$work/k.key" --domain $domain --version 500 --wait 2 >/dev/null
+CYCLONEDDS_URI="file://$work/sec/trainer.xml" "$agv" push "$src/models/agv_actor.onnx" --key "$work/k.key" --domain $domain \
+  --version 600 --wait 3 >/dev/null
+wait
+echo "secure vehicle:"; grep -v '"episode"' "$work/secure_vehicle.jsonl"
+echo "plain vehicle:"; grep -v '"episode"' "$work/plain_vehicle.jsonl"
+grep -q '"event":"model_accepted".*"version":600' "$work/secure_vehicle.jsonl"
+! grep -q '"version":500' "$work/secure_vehicle.jsonl"   # the intruder's update never arrived
+! grep -q '"version":600' "$work/plain_vehicle.jsonl"    # the unauthenticated vehicle got nothing secured
+grep -q '"version":500' "$work/plain_vehicle.jsonl"      # (the two unsecured participants do see each other)
