@@ -16,6 +16,7 @@ add_library(agv_sim
   sim/environment.cpp
   sim/random_scenario.cpp
   policies/scripted_policies.cpp
+  policies/apf_policy.cpp
   eval/episode.cpp
 )
 target_include_directories(agv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
@@ -43,8 +44,10 @@ add_library(agv_learn
   learn/trainer.cpp
   net/experience_link.cpp
   eval/evaluation.cpp
+  eval/suites.cpp
 )
 target_include_directories(agv_learn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(agv_learn PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 target_link_libraries(agv_learn PUBLIC agv_sim agv_export agv_viz agv_runtime_dds Threads::Threads)
 target_compile_options(agv_learn PRIVATE $<$<CONFIG:Release>:-O3>)
 
@@ -59,6 +62,7 @@ add_executable(agv
   cli/eval_command.cpp
   cli/dds_commands.cpp
   cli/worker_command.cpp
+  cli/figures_command.cpp
   bench/sim_bench.cpp
   bench/runtime_bench.cpp
   bench/learner_bench.cpp

@@ -18,5 +18,6 @@ Runner add_keygen_command(CLI::App& app);
 Runner add_push_command(CLI::App& app);
 Runner add_vehicle_command(CLI::App& app);
 Runner add_worker_command(CLI::App& app);
+Runner add_figures_command(CLI::App& app);
 
 }  // namespace agv::cli

@@ -1,6 +1,9 @@
-// agv eval: a model through the runtime's Planner on a scenario or a seeded
-// random suite, reported as text or JSON.
+// agv eval: planners judged as planner users judge them, on a scenario or a
+// suite, reported as text (a Markdown table), JSON or CSV, with a picture
+// for single-scenario suites.
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -8,6 +11,7 @@
 #include "cli/json_out.hpp"
 #include "cli/scenario_arg.hpp"
 #include "eval/evaluation.hpp"
+#include "eval/suites.hpp"
 #include "viz/scene_png.hpp"
 
 namespace agv::cli {
@@ -15,11 +19,10 @@ namespace {
 
 struct EvalArgs {
   std::string model = std::string(AGV_SOURCE_DIR) + "/models/agv_actor.onnx";
-  std::string scenario = "random";
-  int episodes = 200;
+  std::string scenario, suite, planner = "drl", csv, png;
+  int episodes = -1;
   std::uint64_t seed = 1;
-  bool json = false, shield = false, straight = false;
-  std::string png;
+  bool json = false, shield = false, straight = false, markdown = false;
 };
 
 int fail(const Status& s) {
@@ -27,68 +30,133 @@ int fail(const Status& s) {
   return 2;
 }
 
+double json_number(double v) { return std::isfinite(v) ? v : -1.0; }  // JSON has no NaN: -1 = not applicable
+
 nlohmann::json summary_json(const eval::EvalSummary& s) {
   return {{"episodes", s.episodes},
           {"success_rate", s.success_rate},
           {"collision_rate", s.collision_rate},
           {"edge_rate", s.edge_rate},
           {"timeout_rate", s.timeout_rate},
+          {"mean_time_to_completion_s", json_number(s.mean_time_s)},
+          {"mean_path_length_ratio", json_number(s.mean_path_ratio)},
           {"mean_max_lateral_m", s.mean_max_lateral},
           {"mean_rms_lateral_m", s.mean_rms_lateral},
           {"mean_min_clearance_m", s.mean_min_clearance},
+          {"mean_curvature_change", s.mean_curvature_change},
+          {"mean_rms_jerk", s.mean_rms_jerk},
+          {"mean_return_distance_m", json_number(s.mean_return_distance)},
           {"mean_path_length_m", s.mean_path_length},
           {"mean_steps", s.mean_steps},
-          {"mean_reward", s.mean_reward}};
+          {"mean_reward", s.mean_reward},
+          {"decision_p50_us", s.decision_p50_us},
+          {"decision_p99_us", s.decision_p99_us}};
+}
+
+const char* kColumns[] = {"success_rate", "collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
+                          "mean_path_length_ratio", "mean_max_lateral_m", "mean_rms_lateral_m", "mean_min_clearance_m",
+                          "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us"};
+
+void print_markdown(const std::string& suite, const std::vector<std::pair<std::string, nlohmann::json>>& rows) {
+  std::printf("suite %s, %d episodes per planner\n\n", suite.c_str(), rows.empty() ? 0 : rows[0].second["episodes"].get<int>());
+  std::printf("| planner | success | collision | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, j] : rows) {
+    std::printf("| %s |", name.c_str());
+    for (const char* c : kColumns) {
+      const double v = j[c].get<double>();
+      const bool rate = std::string(c).find("_rate") != std::string::npos;
+      if (v < 0) std::printf(" - |");
+      else if (rate) std::printf(" %.1f %% |", 100 * v);
+      else std::printf(" %.3g |", v);
+    }
+    std::printf("\n");
+  }
 }
 
 int run_eval(const EvalArgs& a) {
-  auto model = CompiledModel::load_file(a.model);
-  if (!model.ok()) return fail(model.status());
+  // Scenarios: --suite, else --scenario (a file, a shipped name, or random).
+  std::string suite = a.suite;
   std::vector<sim::Scenario> scenarios;
-  const bool random = a.scenario == "random";
-  if (random) {
+  const int count = a.episodes > 0 ? a.episodes : (a.suite.empty() ? 200 : 500);
+  if (suite.empty() && (a.scenario.empty() || a.scenario == "random")) {
     sim::RandomScenarioConfig rc;
     if (a.straight) rc.curve_probability = 0.0;
-    scenarios = eval::evaluation_scenarios(rc, a.episodes, a.seed);
-  } else {
+    scenarios = eval::evaluation_scenarios(rc, count, a.seed);
+    suite = a.straight ? "random-straight" : "random";
+  } else if (suite.empty()) {
     auto sc = resolve_scenario(a.scenario, a.seed);
     if (!sc.ok()) return fail(sc.status());
     scenarios.push_back(*sc);
+    suite = sc->name;
+  } else {
+    auto s = eval::make_suite(suite, count, a.seed);
+    if (!s.ok()) return fail(s.status());
+    scenarios = std::move(s).value();
   }
-  auto summary = eval::evaluate_model(*model, scenarios, a.shield);
-  if (!summary.ok()) return fail(summary.status());
-  nlohmann::json j = summary_json(*summary);
-  j["planner"] = a.shield ? "drl+shield" : "drl";
-  if (!random) {
-    // One scenario: its episode in full, as `agv sim` prints it, and a picture.
-    const sim::EnvConfig cfg;
-    auto env = sim::Environment::create(scenarios[0], cfg);
-    PlannerConfig pc;
-    pc.shield.enabled = a.shield;
-    auto planner = Planner::create(*model, pc);
-    if (!env.ok() || !planner.ok()) return fail(env.ok() ? planner.status() : env.status());
-    const sim::Environment initial = *env;
-    eval::PlannerPolicy policy(std::move(planner).value());
-    StateBuilder builder(pc.spec);
-    const eval::EpisodeRecord rec = eval::run_episode(*env, policy, builder, {a.png.empty() ? 0 : 30});
-    const nlohmann::json episode = to_json(rec, false);
-    for (const auto& [k, v] : episode.items()) j[k] = v;
-    if (!a.png.empty()) {
-      const cv::Mat img = viz::render_scene(initial, {{j["planner"].get<std::string>(), rec.trajectory, viz::layer_color(0)}}, rec.fans,
-                                            {90.0, scenarios[0].name + "  " + j["planner"].get<std::string>() + "  " +
-                                                       sim::to_string(rec.outcome)});
-      if (Status s = viz::write_png(a.png, img); !s.ok()) return fail(s);
+  std::vector<std::string> planners;
+  if (a.planner == "all") planners = eval::planner_names();
+  else planners.push_back(a.shield && a.planner == "drl" ? "drl+shield" : a.planner);
+  std::shared_ptr<const CompiledModel> model;
+  for (const std::string& p : planners)
+    if (p.rfind("drl", 0) == 0 && !model) {
+      auto m = CompiledModel::load_file(a.model);
+      if (!m.ok()) return fail(m.status());
+      model = *m;
+    }
+
+  const bool single = scenarios.size() == 1;
+  std::vector<std::pair<std::string, nlohmann::json>> rows;
+  std::vector<viz::TrajectoryLayer> layers;
+  std::vector<eval::FanSnapshot> fans;
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    auto factory = eval::planner_factory(planners[i], model);
+    if (!factory.ok()) return fail(factory.status());
+    std::vector<eval::EpisodeRecord> records;
+    auto summary = eval::evaluate(*factory, scenarios, {}, single ? &records : nullptr, single ? 30 : 0);
+    if (!summary.ok()) return fail(summary.status());
+    nlohmann::json j = summary_json(*summary);
+    if (single) {
+      const nlohmann::json episode = to_json(records[0], false);
+      for (const auto& [k, v] : episode.items()) j[k] = v;
+      layers.push_back({planners[i], records[0].trajectory, viz::layer_color(static_cast<int>(i))});
+      if (fans.empty()) fans = records[0].fans;
+    }
+    rows.emplace_back(planners[i], j);
+  }
+
+  if (!a.png.empty()) {
+    if (!single) return fail({StatusCode::invalid_argument, "--png needs a single-scenario suite"});
+    auto env = sim::Environment::create(scenarios[0], {});
+    if (!env.ok()) return fail(env.status());
+    const cv::Mat img = viz::render_scene(*env, layers, fans, {90.0, scenarios[0].name + "  (tentacle fan: " + planners[0] + ")"});
+    if (Status s = viz::write_png(a.png, img); !s.ok()) return fail(s);
+  }
+  if (!a.csv.empty()) {
+    std::ofstream csv(a.csv);
+    if (!csv) return fail({StatusCode::io_error, "cannot write '" + a.csv + "'"});
+    csv << "suite,planner,episodes";
+    for (const char* c : kColumns) csv << "," << c;
+    csv << "\n";
+    for (const auto& [name, j] : rows) {
+      csv << suite << "," << name << "," << j["episodes"].get<int>();
+      for (const char* c : kColumns) csv << "," << j[c].get<double>();
+      csv << "\n";
     }
   }
   if (a.json) {
-    std::cout << j.dump() << "\n";
+    if (rows.size() == 1) {
+      nlohmann::json j = rows[0].second;
+      j["planner"] = rows[0].first;
+      j["suite"] = suite;
+      std::cout << j.dump() << "\n";
+    } else {
+      nlohmann::json j;
+      for (const auto& [name, r] : rows) j[name] = r;
+      std::cout << j.dump() << "\n";
+    }
   } else {
-    std::printf("%s on %s: %d episodes, success %.1f%%, collision %.1f%%, edge %.1f%%, timeout %.1f%%\n",
-                j["planner"].get<std::string>().c_str(), random ? "random scenarios" : a.scenario.c_str(), summary->episodes,
-                100 * summary->success_rate, 100 * summary->collision_rate, 100 * summary->edge_rate, 100 * summary->timeout_rate);
-    std::printf("max lateral %.3f m, RMS lateral %.3f m, min clearance %.3f m, path %.2f m, %.0f steps (means)\n",
-                summary->mean_max_lateral, summary->mean_rms_lateral, summary->mean_min_clearance, summary->mean_path_length,
-                summary->mean_steps);
+    print_markdown(suite, rows);
   }
   return 0;
 }
@@ -97,15 +165,20 @@ int run_eval(const EvalArgs& a) {
 
 Runner add_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* sub = app.add_subcommand("eval", "Evaluate a model through agv::Planner on a scenario or random suite");
-  sub->add_option("--model", args->model, "ONNX actor (default: the shipped models/agv_actor.onnx)");
-  sub->add_option("--scenario", args->scenario, "Scenario file, shipped name, or 'random'");
-  sub->add_option("--episodes", args->episodes, "Episodes for --scenario random")->check(CLI::Range(1, 1000000));
-  sub->add_option("--seed", args->seed, "Seed of the random suite (its seeds are never used in training)");
-  sub->add_flag("--shield", args->shield, "Turn the safety shield on (off by default: judge the policy itself)");
-  sub->add_flag("--straight", args->straight, "Random suite of straight aisles only");
-  sub->add_option("--png", args->png, "Picture of the episode (single scenario)");
-  sub->add_flag("--json", args->json, "Print one JSON object");
+  CLI::App* sub = app.add_subcommand("eval", "Evaluate planners (the model through agv::Planner, baselines) on a scenario or suite");
+  sub->add_option("--model", args->model, "ONNX actor for drl (default: the shipped models/agv_actor.onnx)");
+  sub->add_option("--planner", args->planner, "drl | drl+shield | tentacle-rule | apf | all")
+      ->check(CLI::IsMember({"drl", "drl+shield", "tentacle-rule", "apf", "all"}));
+  sub->add_option("--suite", args->suite, "paper-straight | paper-turn | random-static | random-dynamic | narrow-passage | density-N | FILE");
+  sub->add_option("--scenario", args->scenario, "Scenario file, shipped name, or 'random' (when no --suite)");
+  sub->add_option("--episodes", args->episodes, "Scenarios of a random suite (default 500; 200 for --scenario random)")
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--seed", args->seed, "Seed set of the random suites (never used in training; 0 is the trainer's validation set)");
+  sub->add_flag("--shield", args->shield, "drl with the safety shield (off by default: judge the policy itself)");
+  sub->add_flag("--straight", args->straight, "--scenario random: straight aisles only");
+  sub->add_option("--png", args->png, "Picture of a single-scenario suite with every planner's trajectory");
+  sub->add_option("--csv", args->csv, "Also write the metrics to this CSV file");
+  sub->add_flag("--json", args->json, "Print JSON (one planner: its object; several: an object keyed by planner)");
   return [args] { return run_eval(*args); };
 }
 

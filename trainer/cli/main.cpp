@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(agv::cli::add_push_command);
   add(agv::cli::add_vehicle_command);
   add(agv::cli::add_worker_command);
+  add(agv::cli::add_figures_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,5 +1,7 @@
 #include "eval/episode.hpp"
 
+#include <chrono>
+
 namespace agv::eval {
 
 StateSpec state_spec_for(const sim::EnvConfig& cfg) {
@@ -34,9 +36,14 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
   builder.prepare(env.path());
   while (env.outcome() == sim::Outcome::running) {
     env.scan(ranges);
+    // Decision time: the state from the scan, then the policy (the planner
+    // builds its own state again inside, as it does on a vehicle).
+    const auto t0 = std::chrono::steady_clock::now();
     const Observation obs{ranges, env.pose(), env.speed(), &env.path(), env.goal_s()};
     if (Status s = builder.build(obs, state); !s.ok()) break;  // cannot happen with a matching spec
     const policies::Command cmd = policy.act({ranges, builder, state, env.path(), env.pose(), env.goal_s()});
+    rec.decision_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    rec.commands.push_back(cmd);
     if (opts.fan_every > 0 && env.steps() % opts.fan_every == 0)
       rec.fans.push_back(snapshot(env, builder.spec().tentacles, cmd.tentacle));
     const sim::StepResult r = env.step(cmd.curvature, cmd.speed);

@@ -27,6 +27,8 @@ struct EpisodeRecord {
   std::optional<sim::Contact> contact;
   int steps = 0;
   std::vector<Pose2> trajectory;  // start pose, then one pose per step
+  std::vector<policies::Command> commands;  // one per step
+  std::vector<double> decision_us;          // time of each policy decision
   sim::RewardTerms reward;
   std::vector<FanSnapshot> fans;
 };

@@ -4,13 +4,14 @@
 #include <cmath>
 #include <limits>
 
+#include "policies/apf_policy.hpp"
+#include "policies/scripted_policies.hpp"
 #include "sim/random_scenario.hpp"
 
 namespace agv::eval {
 
 policies::Command PlannerPolicy::act(const policies::PolicyInput& in) {
   const Decision d = planner_.decide(in.scan, in.pose, in.path, planner_.last_speed(), in.goal_s);
-  decision_us_.push_back(d.timings.total_us);
   return {d.curvature, d.speed, d.tentacle};
 }
 
@@ -40,10 +41,51 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
   }
   m.rms_lateral = std::sqrt(sum2 / static_cast<double>(std::max<std::size_t>(1, rec.trajectory.size())));
   if (!std::isfinite(m.min_clearance)) m.min_clearance = 0.0;
+  const double s0 = initial.path().project(initial.pose().position()).s;
+  m.path_ratio = m.path_length / std::max(1e-6, initial.goal_s() - s0);
+  if (rec.outcome == sim::Outcome::success) m.time_s = dt * rec.steps;
+  double jerk2 = 0.0;
+  for (std::size_t i = 1; i < rec.commands.size(); ++i) {
+    const policies::Command &a = rec.commands[i - 1], &b = rec.commands[i];
+    m.curvature_change += std::abs(b.curvature - a.curvature);
+    const double j = (b.speed * b.speed * b.curvature - a.speed * a.speed * a.curvature) / dt;
+    jerk2 += j * j;
+  }
+  m.rms_jerk = rec.commands.size() > 1 ? std::sqrt(jerk2 / static_cast<double>(rec.commands.size() - 1)) : 0.0;
+  // Return to the path: from the first pose past the last obstacle's far side.
+  double s_last = -1e9;
+  for (const sim::MovingCircle& o : obstacles) s_last = std::max(s_last, initial.path().project(o.circle.center).s + o.circle.radius);
+  if (!obstacles.empty()) {
+    double travelled = 0.0;
+    bool past = false;
+    for (std::size_t i = 1; i < rec.trajectory.size(); ++i) {
+      const PathProjection p = initial.path().project(rec.trajectory[i].position());
+      if (!past && p.s - 0.3 >= s_last) past = true;  // the body's rear has passed it
+      if (!past) continue;
+      if (std::abs(p.lateral) < 0.05) {
+        m.return_distance = travelled;
+        break;
+      }
+      travelled += norm(rec.trajectory[i].position() - rec.trajectory[i - 1].position());
+    }
+  }
   return m;
 }
 
-EvalSummary summarize(std::vector<EpisodeMetrics> episodes) {
+namespace {
+
+// Mean of the finite values (NaN when none).
+double finite_mean(const std::vector<EpisodeMetrics>& eps, double EpisodeMetrics::*field) {
+  double sum = 0;
+  int n = 0;
+  for (const EpisodeMetrics& e : eps)
+    if (std::isfinite(e.*field)) sum += e.*field, ++n;
+  return n ? sum / n : NAN;
+}
+
+}  // namespace
+
+EvalSummary summarize(std::vector<EpisodeMetrics> episodes, std::vector<double> decision_us) {
   EvalSummary s;
   s.episodes = static_cast<int>(episodes.size());
   if (episodes.empty()) return s;
@@ -63,6 +105,19 @@ EvalSummary summarize(std::vector<EpisodeMetrics> episodes) {
   for (double* v : {&s.success_rate, &s.collision_rate, &s.edge_rate, &s.timeout_rate, &s.mean_max_lateral, &s.mean_rms_lateral,
                     &s.mean_min_clearance, &s.mean_path_length, &s.mean_steps, &s.mean_reward})
     *v /= n;
+  s.mean_time_s = finite_mean(episodes, &EpisodeMetrics::time_s);
+  s.mean_return_distance = finite_mean(episodes, &EpisodeMetrics::return_distance);
+  s.mean_curvature_change = finite_mean(episodes, &EpisodeMetrics::curvature_change);
+  s.mean_rms_jerk = finite_mean(episodes, &EpisodeMetrics::rms_jerk);
+  std::vector<EpisodeMetrics> ok;
+  for (const EpisodeMetrics& e : episodes)
+    if (e.outcome == sim::Outcome::success) ok.push_back(e);
+  s.mean_path_ratio = finite_mean(ok, &EpisodeMetrics::path_ratio);
+  if (!decision_us.empty()) {
+    std::sort(decision_us.begin(), decision_us.end());
+    s.decision_p50_us = decision_us[decision_us.size() / 2];
+    s.decision_p99_us = decision_us[static_cast<std::size_t>(0.99 * static_cast<double>(decision_us.size() - 1))];
+  }
   s.per_episode = std::move(episodes);
   return s;
 }
@@ -74,24 +129,55 @@ std::vector<sim::Scenario> evaluation_scenarios(const sim::RandomScenarioConfig&
   return out;
 }
 
-Result<EvalSummary> evaluate_model(const std::shared_ptr<const CompiledModel>& model, const std::vector<sim::Scenario>& scenarios,
-                                   bool shield, const sim::EnvConfig& env_cfg) {
-  PlannerConfig pc;
-  pc.spec = state_spec_for(env_cfg);
-  pc.shield.enabled = shield;
+std::vector<std::string> planner_names() { return {"drl", "drl+shield", "tentacle-rule", "apf"}; }
+
+Result<PolicyFactory> planner_factory(const std::string& name, const std::shared_ptr<const CompiledModel>& model,
+                                      const sim::EnvConfig& env_cfg) {
+  const StateSpec spec = state_spec_for(env_cfg);
+  if (name == "tentacle-rule")
+    return PolicyFactory([spec]() -> Result<std::unique_ptr<policies::Policy>> { return policies::make_tentacle_rule_policy(spec, {}); });
+  if (name == "apf")
+    return PolicyFactory([spec]() -> Result<std::unique_ptr<policies::Policy>> { return policies::make_apf_policy(spec, {}); });
+  if (name == "drl" || name == "drl+shield") {
+    if (!model) return Status{StatusCode::invalid_argument, name + " needs a model"};
+    PlannerConfig pc;
+    pc.spec = spec;
+    pc.shield.enabled = name == "drl+shield";
+    if (auto check = Planner::create(model, pc); !check.ok()) return check.status();
+    return PolicyFactory([model, pc]() -> Result<std::unique_ptr<policies::Policy>> {
+      auto planner = Planner::create(model, pc);
+      if (!planner.ok()) return planner.status();
+      return std::unique_ptr<policies::Policy>(std::make_unique<PlannerPolicy>(std::move(planner).value()));
+    });
+  }
+  return Status{StatusCode::invalid_argument, "unknown planner '" + name + "' (drl, drl+shield, tentacle-rule, apf, all)"};
+}
+
+Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios, const sim::EnvConfig& env_cfg,
+                             std::vector<EpisodeRecord>* records, int fan_every) {
+  const StateSpec spec = state_spec_for(env_cfg);
   std::vector<EpisodeMetrics> episodes;
+  std::vector<double> decisions;
   for (const sim::Scenario& sc : scenarios) {
     auto env = sim::Environment::create(sc, env_cfg);
     if (!env.ok()) return Status{env.status().code(), sc.name + ": " + env.status().message()};
-    auto planner = Planner::create(model, pc);
-    if (!planner.ok()) return planner.status();
-    PlannerPolicy policy(std::move(planner).value());
+    auto policy = make_policy();
+    if (!policy.ok()) return policy.status();
     const sim::Environment initial = *env;
-    StateBuilder builder(pc.spec);
-    const EpisodeRecord rec = run_episode(*env, policy, builder);
+    StateBuilder builder(spec);
+    EpisodeRecord rec = run_episode(*env, **policy, builder, {fan_every});
     episodes.push_back(measure(initial, rec));
+    decisions.insert(decisions.end(), rec.decision_us.begin(), rec.decision_us.end());
+    if (records) records->push_back(std::move(rec));
   }
-  return summarize(std::move(episodes));
+  return summarize(std::move(episodes), std::move(decisions));
+}
+
+Result<EvalSummary> evaluate_model(const std::shared_ptr<const CompiledModel>& model, const std::vector<sim::Scenario>& scenarios,
+                                   bool shield, const sim::EnvConfig& env_cfg) {
+  auto factory = planner_factory(shield ? "drl+shield" : "drl", model, env_cfg);
+  if (!factory.ok()) return factory.status();
+  return evaluate(*factory, scenarios, env_cfg);
 }
 
 }  // namespace agv::eval

@@ -1,6 +1,8 @@
 #pragma once
 // Judging a policy the way planner users judge planners: outcomes and the
 // quality of the path, over a set of scenarios.
+#include <cmath>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -17,11 +19,9 @@ class PlannerPolicy : public policies::Policy {
   explicit PlannerPolicy(Planner planner) : planner_(std::move(planner)) {}
   std::string name() const override { return planner_.config().shield.enabled ? "drl+shield" : "drl"; }
   policies::Command act(const policies::PolicyInput& in) override;
-  const std::vector<double>& decision_us() const { return decision_us_; }
 
  private:
   Planner planner_;
-  std::vector<double> decision_us_;
 };
 
 struct EpisodeMetrics {
@@ -31,6 +31,11 @@ struct EpisodeMetrics {
   double rms_lateral = 0.0;     // [m]
   double min_clearance = 0.0;   // [m] body to the nearest obstacle (negative = overlap)
   double path_length = 0.0;     // [m] driven
+  double path_ratio = 0.0;      // driven / global path length from start to target
+  double time_s = NAN;          // to completion (successes only)
+  double curvature_change = 0;  // sum of |delta curvature| over the commands [1/m]
+  double rms_jerk = 0.0;        // RMS of d(v^2 kappa)/dt, lateral jerk [m/s^3]
+  double return_distance = NAN; // [m] driven after passing the last obstacle until within 5 cm of the path
   double reward = 0.0;
 };
 
@@ -41,10 +46,24 @@ struct EvalSummary {
   double success_rate = 0, collision_rate = 0, edge_rate = 0, timeout_rate = 0;
   double mean_max_lateral = 0, mean_rms_lateral = 0, mean_min_clearance = 0, mean_path_length = 0, mean_steps = 0;
   double mean_reward = 0;
+  double mean_time_s = NAN, mean_path_ratio = NAN, mean_curvature_change = 0, mean_rms_jerk = 0, mean_return_distance = NAN;
+  double decision_p50_us = 0, decision_p99_us = 0;
   std::vector<EpisodeMetrics> per_episode;
 };
 
-EvalSummary summarize(std::vector<EpisodeMetrics> episodes);
+EvalSummary summarize(std::vector<EpisodeMetrics> episodes, std::vector<double> decision_us = {});
+
+using PolicyFactory = std::function<Result<std::unique_ptr<policies::Policy>>()>;
+// The planners `agv eval --planner` knows: drl, drl+shield (the model through
+// agv::Planner), tentacle-rule, apf.
+std::vector<std::string> planner_names();
+Result<PolicyFactory> planner_factory(const std::string& name, const std::shared_ptr<const CompiledModel>& model,
+                                      const sim::EnvConfig& env_cfg = {});
+
+// Runs a fresh policy on each scenario; `records` (optional) receives each episode.
+Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios,
+                             const sim::EnvConfig& env_cfg = {}, std::vector<EpisodeRecord>* records = nullptr,
+                             int fan_every = 0);
 
 // The scenarios `agv eval --scenario random` uses: seeds from 2^40 up, a
 // range training never draws from (training seeds are below 2^32).

@@ -37,7 +37,7 @@ class TentacleRulePolicy : public Policy {
       const PathProjection p = in.path.project(end.position());
       const double heading_error = wrap_angle(end.theta - std::atan2(p.tangent.y, p.tangent.x));
       const double cost = std::abs(p.lateral) + cfg_.heading_weight * std::abs(heading_error) +
-                          (free_b[k] < 1.0f ? cfg_.warning_cost : 0.0);
+                          cfg_.clearance_weight * (1.0 - free_b[k]);
       if (cost < best_cost) best_cost = cost, best = k;
     }
     if (best < 0) {

@@ -21,7 +21,7 @@ std::vector<double> moving_average(const std::vector<double>& y, int window) {
 
 cv::Mat plot_lines(const std::vector<Series>& series, const PlotOptions& o) {
   cv::Mat img(o.height, o.width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 80, right = 20, top = 40, bottom = 60;
+  const int left = 80, right = 20, top = 50, bottom = 60;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const Series& s : series)
     for (std::size_t i = 0; i < s.y.size(); ++i) {
@@ -62,7 +62,7 @@ cv::Mat plot_lines(const std::vector<Series>& series, const PlotOptions& o) {
   }
   cv::putText(img, o.title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {20, 20, 20}, 1, cv::LINE_AA);
   cv::putText(img, o.x_label, {o.width / 2 - 40, o.height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {20, 20, 20}, 1, cv::LINE_AA);
-  cv::putText(img, o.y_label, {5, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {20, 20, 20}, 1, cv::LINE_AA);
+  cv::putText(img, o.y_label, {5, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {20, 20, 20}, 1, cv::LINE_AA);
   return img;
 }
 

@@ -1,0 +1,73 @@
+#include "eval/suites.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "agv/global_path.hpp"
+#include "eval/evaluation.hpp"
+#include "sim/rng.hpp"
+
+namespace agv::eval {
+namespace {
+
+// One obstacle that leaves `gap` metres between itself and the far wall,
+// placed 3 m ahead in a straight aisle: the AGV must squeeze by.
+sim::Scenario narrow(std::uint64_t seed) {
+  sim::Rng rng((std::uint64_t{1} << 40) + 7777 * seed + 1);
+  sim::Scenario sc;
+  sc.name = "narrow-" + std::to_string(seed);
+  sc.seed = seed;
+  sc.path = {Vec2{0, 0}, Vec2{10, 0}};
+  sc.start = {0, rng.uniform(-0.2, 0.2), rng.uniform(-0.1, 0.1)};
+  const double gap = rng.uniform(0.50, 0.60), r = 0.5, side = rng.bernoulli(0.5) ? 1.0 : -1.0;
+  // Gap between the obstacle's far side and the opposite wall at y = -side * 1.
+  const double centre = side * (r - 1.0 + gap);  // |c| = gap - 0.5: the obstacle covers the rest
+  sc.obstacles = {{{rng.uniform(2.5, 3.5), centre}, r, {}}};
+  sc.goal_distance = 5.0;
+  return sc;
+}
+
+}  // namespace
+
+std::vector<std::string> suite_names() {
+  return {"paper-straight", "paper-turn", "random-static", "random-dynamic", "narrow-passage"};
+}
+
+Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count, std::uint64_t seed) {
+  const std::string dir = AGV_DEFAULT_SCENARIO_DIR;
+  if (name == "paper-straight" || name == "paper-turn") {
+    auto sc = sim::load_scenario(dir + "/" + name + ".yaml");
+    if (!sc.ok()) return sc.status();
+    return std::vector<sim::Scenario>{*sc};
+  }
+  sim::RandomScenarioConfig rc;
+  if (name == "random-static") return evaluation_scenarios(rc, count, seed);
+  if (name == "random-dynamic") {
+    rc.moving_probability = 0.5;
+    rc.other_agvs = 1;
+    return evaluation_scenarios(rc, count, seed);
+  }
+  if (name == "narrow-passage") {
+    std::vector<sim::Scenario> out;
+    for (int i = 0; i < count; ++i) out.push_back(narrow(seed * 100003ULL + static_cast<std::uint64_t>(i)));
+    return out;
+  }
+  if (name.rfind("density-", 0) == 0) {
+    const int n = std::atoi(name.c_str() + 8);
+    if (n < 0 || n > 8) return Status{StatusCode::invalid_argument, "density-N takes N in 0..8"};
+    rc.curve_probability = 0.0;
+    rc.obstacles_min = rc.obstacles_max = n;
+    rc.aisle_length = 12.0;
+    rc.goal_distance = 7.0;
+    return evaluation_scenarios(rc, count, seed);
+  }
+  if (std::filesystem::exists(name)) {
+    auto sc = sim::load_scenario(name);
+    if (!sc.ok()) return sc.status();
+    return std::vector<sim::Scenario>{*sc};
+  }
+  return Status{StatusCode::invalid_argument, "unknown suite '" + name + "' (paper-straight, paper-turn, random-static, "
+                                                                         "random-dynamic, narrow-passage, density-N, or a file)"};
+}
+
+}  // namespace agv::eval

@@ -1,0 +1,21 @@
+#pragma once
+// The benchmark suites `agv eval --suite` runs, each a seeded set of
+// scenarios whose seeds training never draws:
+//   paper-straight, paper-turn   the paper's section-4 scenarios (1 each)
+//   random-static                Table-2 aisles, 1-3 static obstacles
+//   random-dynamic               as above, half the obstacles moving (<= 0.2 m/s) and an oncoming AGV
+//   narrow-passage               one obstacle leaving a gap of 0.50-0.60 m beside it for the 0.4 m AGV
+//   density-N                    straight aisles with exactly N obstacles (for the density figure)
+// A FILE argument is one scenario file.
+#include <string>
+#include <vector>
+
+#include "sim/random_scenario.hpp"
+
+namespace agv::eval {
+
+std::vector<std::string> suite_names();
+// `count` applies to the random suites (default 500).
+Result<std::vector<sim::Scenario>> make_suite(const std::string& name_or_file, int count, std::uint64_t seed);
+
+}  // namespace agv::eval
