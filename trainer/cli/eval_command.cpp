@@ -36,6 +36,7 @@ nlohmann::json summary_json(const eval::EvalSummary& s) {
   return {{"episodes", s.episodes},
           {"success_rate", s.success_rate},
           {"collision_rate", s.collision_rate},
+          {"static_collision_rate", s.static_collision_rate},
           {"edge_rate", s.edge_rate},
           {"timeout_rate", s.timeout_rate},
           {"mean_time_to_completion_s", json_number(s.mean_time_s)},
@@ -53,14 +54,14 @@ nlohmann::json summary_json(const eval::EvalSummary& s) {
           {"decision_p99_us", s.decision_p99_us}};
 }
 
-const char* kColumns[] = {"success_rate", "collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
+const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
                           "mean_path_length_ratio", "mean_max_lateral_m", "mean_rms_lateral_m", "mean_min_clearance_m",
                           "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us"};
 
 void print_markdown(const std::string& suite, const std::vector<std::pair<std::string, nlohmann::json>>& rows) {
   std::printf("suite %s, %d episodes per planner\n\n", suite.c_str(), rows.empty() ? 0 : rows[0].second["episodes"].get<int>());
-  std::printf("| planner | success | collision | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| planner | success | collision | of which static | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [name, j] : rows) {
     std::printf("| %s |", name.c_str());
     for (const char* c : kColumns) {

@@ -44,6 +44,10 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
   const double s0 = initial.path().project(initial.pose().position()).s;
   m.path_ratio = m.path_length / std::max(1e-6, initial.goal_s() - s0);
   if (rec.outcome == sim::Outcome::success) m.time_s = dt * rec.steps;
+  if (rec.contact && rec.contact->with.rfind("obstacle ", 0) == 0) {
+    const std::size_t i = std::stoul(rec.contact->with.substr(9));
+    m.static_collision = i < obstacles.size() && obstacles[i].velocity.x == 0.0 && obstacles[i].velocity.y == 0.0;
+  }
   double jerk2 = 0.0;
   for (std::size_t i = 1; i < rec.commands.size(); ++i) {
     const policies::Command &a = rec.commands[i - 1], &b = rec.commands[i];
@@ -95,6 +99,7 @@ EvalSummary summarize(std::vector<EpisodeMetrics> episodes, std::vector<double> 
     s.collision_rate += e.outcome == sim::Outcome::collision;
     s.edge_rate += e.outcome == sim::Outcome::edge;
     s.timeout_rate += e.outcome == sim::Outcome::timeout;
+    s.static_collision_rate += e.static_collision;
     s.mean_max_lateral += e.max_lateral;
     s.mean_rms_lateral += e.rms_lateral;
     s.mean_min_clearance += e.min_clearance;
@@ -102,7 +107,7 @@ EvalSummary summarize(std::vector<EpisodeMetrics> episodes, std::vector<double> 
     s.mean_steps += e.steps;
     s.mean_reward += e.reward;
   }
-  for (double* v : {&s.success_rate, &s.collision_rate, &s.edge_rate, &s.timeout_rate, &s.mean_max_lateral, &s.mean_rms_lateral,
+  for (double* v : {&s.success_rate, &s.collision_rate, &s.static_collision_rate, &s.edge_rate, &s.timeout_rate, &s.mean_max_lateral, &s.mean_rms_lateral,
                     &s.mean_min_clearance, &s.mean_path_length, &s.mean_steps, &s.mean_reward})
     *v /= n;
   s.mean_time_s = finite_mean(episodes, &EpisodeMetrics::time_s);
