@@ -45,10 +45,13 @@ if(AGV_BUILD_TRAINER)
 
   add_executable(make_test_actor tools/make_test_actor.cpp)
   target_link_libraries(make_test_actor PRIVATE agv_export)
-  # Vehicle software's view: install, find_package(agv_runtime), build the example.
-  add_test(NAME runtime.example_builds_against_installed_package
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_example_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-                   $<TARGET_FILE:make_test_actor>)
+  # Vehicle software's view: install, find_package(agv_runtime), build the
+  # example. (Not in the sanitizer build: the example is built without them.)
+  if(NOT AGV_SANITIZE)
+    add_test(NAME runtime.example_builds_against_installed_package
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_example_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                     $<TARGET_FILE:make_test_actor>)
+  endif()
 endif()
 
 if(AGV_BUILD_TRAINER)

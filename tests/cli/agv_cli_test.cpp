@@ -1,6 +1,7 @@
 // End-to-end tests of the `agv` command line: real binary, real files.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -21,7 +22,10 @@ struct CommandResult {
 };
 
 CommandResult agv(const std::string& args) {
-  const std::string err_file = std::string(AGV_TEST_TMP) + "/agv_cli_stderr.txt";
+  // One stderr file per call: ctest runs these tests in parallel processes.
+  static int calls = 0;
+  const std::string err_file = std::string(AGV_TEST_TMP) + "/agv_cli_stderr_" + std::to_string(getpid()) + "_" +
+                               std::to_string(++calls) + ".txt";
   const std::string cmd = std::string(AGV_BIN) + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -33,6 +37,7 @@ CommandResult agv(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream e(err_file);
   r.err.assign(std::istreambuf_iterator<char>(e), {});
+  std::remove(err_file.c_str());
   return r;
 }
 
