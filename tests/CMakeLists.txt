@@ -71,6 +71,7 @@ if(AGV_BUILD_TRAINER)
     learn/mlp_test.cpp
     learn/replay_buffer_test.cpp
     learn/trainer_test.cpp
+    eval/evaluation_test.cpp
   )
   target_link_libraries(agv_learn_tests PRIVATE agv_learn GTest::gtest_main)
   target_compile_definitions(agv_learn_tests PRIVATE AGV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}" AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -176,8 +176,36 @@ TEST(AgvTrain, BadConfigExitsTwo) {
   EXPECT_EQ(agv("train --out").exit_code, 2);
 }
 
+TEST(AgvEval, AllPlannersOnASuiteKeyedByPlanner) {
+  const CommandResult r = agv("eval --planner all --suite paper-straight --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* p : {"drl", "drl+shield", "tentacle-rule", "apf"}) {
+    ASSERT_TRUE(j.contains(p)) << p;
+    EXPECT_EQ(j[p]["episodes"], 1);
+    EXPECT_EQ(j[p]["outcome"], "success") << p;
+    for (const char* k : {"success_rate", "collision_rate", "edge_rate", "timeout_rate", "mean_max_lateral_m", "mean_rms_lateral_m",
+                          "mean_min_clearance_m", "mean_curvature_change", "mean_rms_jerk", "decision_p50_us", "decision_p99_us"})
+      EXPECT_TRUE(j[p].contains(k)) << p << " " << k;
+  }
+  const CommandResult one = agv("eval --scenario random --straight --episodes 20 --json");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(nlohmann::json::parse(one.out)["planner"], "drl");
+  const std::string csv = std::string(AGV_TEST_TMP) + "/eval.csv";
+  ASSERT_EQ(agv("eval --planner tentacle-rule --suite narrow-passage --episodes 5 --csv " + csv).exit_code, 0);
+  std::ifstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_EQ(header.rfind("suite,planner,episodes,success_rate", 0), 0u) << header;
+  EXPECT_EQ(row.rfind("narrow-passage,tentacle-rule,5,", 0), 0u) << row;
+  EXPECT_EQ(agv("eval --suite nowhere").exit_code, 2);
+  EXPECT_EQ(agv("eval --model /etc/hostname").exit_code, 2);
+}
+
 TEST(AgvHelp, EverySubcommandHasHelp) {
-  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run", "train", "eval"}) {
+  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run", "train", "eval", "keygen", "push", "vehicle", "worker",
+                          "figures"}) {
     const CommandResult r = agv(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--"), std::string::npos) << sub;

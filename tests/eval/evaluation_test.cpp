@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agv/global_path.hpp"
+#include "eval/evaluation.hpp"
+#include "eval/suites.hpp"
+#include "policies/scripted_policies.hpp"
+
+namespace agv::eval {
+namespace {
+
+TEST(Suites, NarrowPassageLeavesHalfAMetre) {
+  auto suite = make_suite("narrow-passage", 50, 1);
+  ASSERT_TRUE(suite.ok()) << suite.status().to_string();
+  ASSERT_EQ(suite->size(), 50u);
+  for (const sim::Scenario& sc : *suite) {
+    ASSERT_EQ(sc.obstacles.size(), 1u);
+    const auto& o = sc.obstacles[0];
+    // The wider of the two gaps between the disk and the walls at y = +-1.
+    const double gap = std::max(1.0 - (o.position.y + o.radius), (o.position.y - o.radius) + 1.0);
+    EXPECT_GE(gap, 0.50 - 1e-9);
+    EXPECT_LE(gap, 0.60 + 1e-9);
+  }
+}
+
+TEST(Suites, NamedSuitesAndErrors) {
+  auto paper = make_suite("paper-turn", 500, 1);
+  ASSERT_TRUE(paper.ok());
+  EXPECT_EQ(paper->size(), 1u);
+  auto dynamic = make_suite("random-dynamic", 40, 1);
+  ASSERT_TRUE(dynamic.ok());
+  int moving = 0;
+  for (const auto& sc : *dynamic) {
+    EXPECT_EQ(sc.agvs.size(), 1u);
+    for (const auto& o : sc.obstacles) moving += o.velocity.x != 0 || o.velocity.y != 0;
+  }
+  EXPECT_GT(moving, 5);
+  auto dense = make_suite("density-2", 20, 1);
+  ASSERT_TRUE(dense.ok());
+  for (const auto& sc : *dense) EXPECT_LE(sc.obstacles.size(), 2u);
+  EXPECT_FALSE(make_suite("no-such-suite", 10, 1).ok());
+  EXPECT_FALSE(make_suite("density-99", 10, 1).ok());
+  // Evaluation seeds are disjoint from training seeds (< 2^32) and between sets.
+  EXPECT_GE(evaluation_scenarios({}, 1, 0)[0].seed, std::uint64_t{1} << 40);
+  EXPECT_NE(evaluation_scenarios({}, 1, 0)[0].seed, evaluation_scenarios({}, 1, 1)[0].seed);
+}
+
+TEST(Baselines, ApfAndTentacleRuleDriveThePaperScenarios) {
+  for (const char* planner : {"apf", "tentacle-rule"}) {
+    auto factory = planner_factory(planner, nullptr);
+    ASSERT_TRUE(factory.ok());
+    for (const char* suite : {"paper-straight", "paper-turn"}) {
+      auto s = evaluate(*factory, *make_suite(suite, 1, 1));
+      ASSERT_TRUE(s.ok());
+      EXPECT_EQ(s->success_rate, 1.0) << planner << " on " << suite;
+      EXPECT_GT(s->mean_min_clearance, 0.0);
+    }
+  }
+  EXPECT_FALSE(planner_factory("drl", nullptr).ok());  // needs a model
+  EXPECT_FALSE(planner_factory("teleport", nullptr).ok());
+}
+
+TEST(Metrics, MeasureAStraightDriveExactly) {
+  // Straight down the middle of an empty aisle: no deviation, path ratio 1,
+  // no curvature change, the time the kinematics give.
+  sim::Scenario sc;
+  sc.path = {Vec2{0, 0}, Vec2{10, 0}};
+  sc.start = {0, 0, 0};
+  sc.goal_distance = 5.0;
+  auto env = sim::Environment::create(sc, {});
+  ASSERT_TRUE(env.ok());
+  const sim::Environment initial = *env;
+  auto policy = policies::make_straight_policy(0.5);
+  StateBuilder builder(state_spec_for({}));
+  const EpisodeRecord rec = run_episode(*env, *policy, builder);
+  const EpisodeMetrics m = measure(initial, rec);
+  EXPECT_EQ(m.outcome, sim::Outcome::success);
+  EXPECT_EQ(m.max_lateral, 0.0);
+  EXPECT_NEAR(m.path_ratio, 1.01, 1e-9);   // 101 steps of 5 cm to pass the target at 5 m
+  EXPECT_NEAR(m.time_s, 10.1, 1e-9);
+  EXPECT_EQ(m.curvature_change, 0.0);
+  EXPECT_EQ(m.rms_jerk, 0.0);
+  EXPECT_TRUE(std::isnan(m.return_distance));  // no obstacle to return from
+  EXPECT_EQ(rec.decision_us.size(), static_cast<std::size_t>(rec.steps));
+}
+
+TEST(Metrics, SummaryRatesAndStaticCollisions) {
+  EpisodeMetrics ok, hit, timeout;
+  ok.outcome = sim::Outcome::success, ok.time_s = 10.0, ok.path_ratio = 1.1;
+  hit.outcome = sim::Outcome::collision, hit.static_collision = true;
+  timeout.outcome = sim::Outcome::timeout;
+  const EvalSummary s = summarize({ok, hit, timeout, ok}, {1.0, 2.0, 3.0, 100.0});
+  EXPECT_EQ(s.episodes, 4);
+  EXPECT_DOUBLE_EQ(s.success_rate, 0.5);
+  EXPECT_DOUBLE_EQ(s.collision_rate, 0.25);
+  EXPECT_DOUBLE_EQ(s.static_collision_rate, 0.25);
+  EXPECT_DOUBLE_EQ(s.timeout_rate, 0.25);
+  EXPECT_DOUBLE_EQ(s.mean_time_s, 10.0);        // successes only
+  EXPECT_DOUBLE_EQ(s.mean_path_ratio, 1.1);
+  EXPECT_DOUBLE_EQ(s.decision_p50_us, 3.0);
+}
+
+}  // namespace
+}  // namespace agv::eval
