@@ -48,7 +48,8 @@ add_library(agv_learn
 )
 target_include_directories(agv_learn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(agv_learn PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-target_link_libraries(agv_learn PUBLIC agv_sim agv_export agv_viz agv_runtime_dds Threads::Threads)
+find_library(OPENBLAS_LIBRARY openblas REQUIRED)
+target_link_libraries(agv_learn PUBLIC agv_sim agv_export agv_viz agv_runtime_dds Threads::Threads PRIVATE ${OPENBLAS_LIBRARY})
 target_compile_options(agv_learn PRIVATE $<$<CONFIG:Release>:-O3>)
 
 add_executable(agv

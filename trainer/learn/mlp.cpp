@@ -1,9 +1,29 @@
 #include "learn/mlp.hpp"
 
+#include <cblas.h>
+
 #include <cmath>
 
 namespace agv::learn {
 namespace {
+
+// C = op(A) op(B) with OpenBLAS's single-precision GEMM (column-major, one
+// thread: the learner owns one core), resizing C. The batched products of the
+// learner are its hot path; OpenBLAS's AVX-512 kernels beat Eigen's here.
+template <typename MA, typename MB>
+void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c) {
+  static const bool single_thread = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)single_thread;
+  const int m = static_cast<int>(ta ? a.cols() : a.rows());
+  const int k = static_cast<int>(ta ? a.rows() : a.cols());
+  const int n = static_cast<int>(tb ? b.rows() : b.cols());
+  c.resize(m, n);
+  cblas_sgemm(CblasColMajor, ta ? CblasTrans : CblasNoTrans, tb ? CblasTrans : CblasNoTrans, m, n, k, 1.0f, a.data(),
+              static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), 0.0f, c.data(), m);
+}
 
 void activate(Activation a, Matrix& z) {
   switch (a) {
@@ -48,7 +68,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
   const Matrix* in = &x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     Matrix& z = outputs_[i];
-    z.noalias() = layers_[i].W * *in;
+    gemm(layers_[i].W, false, *in, false, z);
     z.colwise() += layers_[i].b;
     activate(layers_[i].act, z);
     in = &z;
@@ -59,7 +79,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
 void Mlp::predict(const Matrix& x, Matrix& y) const {
   Matrix h = x, z;
   for (const Layer& L : layers_) {
-    z.noalias() = L.W * h;
+    gemm(L.W, false, h, false, z);
     z.colwise() += L.b;
     activate(L.act, z);
     std::swap(h, z);
@@ -77,15 +97,15 @@ void Mlp::backward(const Matrix& dy, MlpGrad* grad, Matrix* dx, int dx_from) {
     activation_grad(layers_[i].act, outputs_[i], d);
     const Matrix& input = i == 0 ? *input_ : outputs_[i - 1];
     if (grad) {
-      grad->dW[i].noalias() = d * input.transpose();
+      gemm(d, false, input, true, grad->dW[i]);
       grad->db[i] = d.rowwise().sum();
     }
     if (i > 0) {
-      scratch_[i].noalias() = layers_[i].W.transpose() * d;
+      gemm(layers_[i].W, true, d, false, scratch_[i]);
       std::swap(d, scratch_[i]);
     } else if (dx) {
       const auto cols = layers_[0].W.cols() - dx_from;
-      dx->noalias() = layers_[0].W.rightCols(cols).transpose() * d;
+      gemm(layers_[0].W.rightCols(cols), true, d, false, *dx);
     }
   }
 }
