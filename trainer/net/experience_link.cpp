@@ -61,29 +61,23 @@ Result<std::unique_ptr<ExperienceSubscriber>> ExperienceSubscriber::start(dds_do
   auto r = dds::make_reader(s->participant_, s->topic_, dds::TopicKind::stream);
   if (!r.ok()) return r.status();
   s->reader_ = std::move(r).value();
-  auto ws = dds::make_entity(dds_create_waitset(s->participant_.get()), "waitset");
-  auto guard = dds::make_entity(dds_create_guardcondition(s->participant_.get()), "guard");
-  auto rc = dds::make_entity(dds_create_readcondition(s->reader_.get(), DDS_ANY_STATE), "read condition");
-  if (!ws.ok() || !guard.ok() || !rc.ok()) return Status{StatusCode::io_error, "cannot create the experience waitset"};
+  auto ws = dds::ReaderWaitset::create(s->participant_, s->reader_);
+  if (!ws.ok()) return ws.status();
   s->waitset_ = std::move(ws).value();
-  s->guard_ = std::move(guard).value();
-  s->readcond_ = std::move(rc).value();
-  dds_waitset_attach(s->waitset_.get(), s->readcond_.get(), 0);
-  dds_waitset_attach(s->waitset_.get(), s->guard_.get(), 1);
   s->thread_ = std::thread([p = s.get()] { p->loop(); });
   return s;
 }
 
 ExperienceSubscriber::~ExperienceSubscriber() {
   stop_.store(true);
-  if (guard_) dds_set_guardcondition(guard_.get(), true);
+  waitset_.wake();
   if (thread_.joinable()) thread_.join();
 }
 
 void ExperienceSubscriber::loop() {
   const std::size_t stride = static_cast<std::size_t>(2 * S_ + A_ + 2);
   while (!stop_.load()) {
-    dds_waitset_wait(waitset_.get(), nullptr, 0, DDS_MSECS(200));
+    waitset_.wait(DDS_MSECS(200));
     void* samples[8] = {};
     dds_sample_info_t infos[8];
     const int n = dds_take(reader_.get(), samples, infos, 8, 8);

@@ -43,7 +43,8 @@ class ExperienceSubscriber {
  private:
   ExperienceSubscriber() = default;
   void loop();
-  dds::Entity participant_, topic_, reader_, waitset_, guard_, readcond_;
+  dds::Entity participant_, topic_, reader_;
+  dds::ReaderWaitset waitset_;
   int S_ = 0, A_ = 0;
   Handler on_rows_;
   std::atomic<bool> stop_{false};

@@ -40,15 +40,9 @@ Result<std::unique_ptr<PolicySubscriber>> PolicySubscriber::start(const Subscrib
   auto sw = make_writer(s->participant_, s->status_topic_, TopicKind::latest_state);
   if (!sw.ok()) return sw.status();
   s->status_writer_ = std::move(sw).value();
-  auto ws = make_entity(dds_create_waitset(s->participant_.get()), "create waitset");
-  auto guard = make_entity(dds_create_guardcondition(s->participant_.get()), "create guard condition");
-  auto rc = make_entity(dds_create_readcondition(s->reader_.get(), DDS_ANY_STATE), "create read condition");
-  if (!ws.ok() || !guard.ok() || !rc.ok()) return Status{StatusCode::io_error, "cannot create the subscriber's waitset"};
+  auto ws = ReaderWaitset::create(s->participant_, s->reader_);
+  if (!ws.ok()) return ws.status();
   s->waitset_ = std::move(ws).value();
-  s->guard_ = std::move(guard).value();
-  s->readcond_ = std::move(rc).value();
-  if (Status a = dds_status(dds_waitset_attach(s->waitset_.get(), s->readcond_.get(), 0), "attach"); !a.ok()) return a;
-  if (Status a = dds_status(dds_waitset_attach(s->waitset_.get(), s->guard_.get(), 1), "attach"); !a.ok()) return a;
   s->publish_status(nullptr);
   s->thread_ = std::thread([p = s.get()] { p->loop(); });
   return s;
@@ -56,13 +50,13 @@ Result<std::unique_ptr<PolicySubscriber>> PolicySubscriber::start(const Subscrib
 
 PolicySubscriber::~PolicySubscriber() {
   stop_.store(true);
-  if (guard_) dds_set_guardcondition(guard_.get(), true);
+  waitset_.wake();
   if (thread_.joinable()) thread_.join();
 }
 
 void PolicySubscriber::loop() {
   while (!stop_.load()) {
-    dds_waitset_wait(waitset_.get(), nullptr, 0, DDS_MSECS(500));
+    waitset_.wait(DDS_MSECS(500));
     if (stop_.load()) break;
     void* samples[4] = {nullptr, nullptr, nullptr, nullptr};
     dds_sample_info_t infos[4];

@@ -63,4 +63,32 @@ inline Result<Entity> make_participant(dds_domainid_t domain) {
   return make_entity(dds_create_participant(domain, nullptr, nullptr), "create participant on domain " + std::to_string(domain));
 }
 
+// A waitset that wakes on data for one reader, or when woken (to stop a
+// reader thread).
+class ReaderWaitset {
+ public:
+  static Result<ReaderWaitset> create(const Entity& participant, const Entity& reader) {
+    ReaderWaitset w;
+    auto ws = make_entity(dds_create_waitset(participant.get()), "create waitset");
+    auto guard = make_entity(dds_create_guardcondition(participant.get()), "create guard condition");
+    auto cond = make_entity(dds_create_readcondition(reader.get(), DDS_ANY_STATE), "create read condition");
+    if (!ws.ok()) return ws.status();
+    if (!guard.ok()) return guard.status();
+    if (!cond.ok()) return cond.status();
+    w.waitset_ = std::move(ws).value();
+    w.guard_ = std::move(guard).value();
+    w.cond_ = std::move(cond).value();
+    if (Status s = dds_status(dds_waitset_attach(w.waitset_.get(), w.cond_.get(), 0), "attach read condition"); !s.ok()) return s;
+    if (Status s = dds_status(dds_waitset_attach(w.waitset_.get(), w.guard_.get(), 1), "attach guard condition"); !s.ok()) return s;
+    return w;
+  }
+  void wait(dds_duration_t timeout) const { dds_waitset_wait(waitset_.get(), nullptr, 0, timeout); }
+  void wake() const {
+    if (guard_) dds_set_guardcondition(guard_.get(), true);
+  }
+
+ private:
+  Entity waitset_, guard_, cond_;
+};
+
 }  // namespace agv::dds
