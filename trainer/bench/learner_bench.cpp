@@ -41,9 +41,14 @@ void BM_LearnerUpdate(benchmark::State& state, int hidden, int batch, bool td3) 
 }  // namespace
 
 void register_learner_benchmarks(int hidden, int batch) {
-  const std::string shape = "/" + std::to_string(hidden) + "x" + std::to_string(batch);
-  benchmark::RegisterBenchmark(("learner/ddpg" + shape).c_str(), BM_LearnerUpdate, hidden, batch, false)->UseRealTime();
-  benchmark::RegisterBenchmark(("learner/td3" + shape).c_str(), BM_LearnerUpdate, hidden, batch, true)->UseRealTime();
+  std::string shape = std::to_string(hidden);
+  shape += 'x';
+  shape += std::to_string(batch);
+  for (const bool td3 : {false, true}) {
+    std::string name = td3 ? "learner/td3/" : "learner/ddpg/";
+    name += shape;
+    benchmark::RegisterBenchmark(name.c_str(), BM_LearnerUpdate, hidden, batch, td3)->UseRealTime();
+  }
 }
 
 }  // namespace agv::bench

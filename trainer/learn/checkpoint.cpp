@@ -3,6 +3,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "export/mlp_onnx.hpp"
 
@@ -47,7 +48,7 @@ class Writer {
 
 class Reader {
  public:
-  explicit Reader(std::string bytes) : buf_(std::move(bytes)) {}
+  explicit Reader(std::string_view bytes) : buf_(bytes) {}
   template <typename T>
   void pod(T& v) {
     need(sizeof v);
@@ -69,7 +70,7 @@ class Reader {
   std::string str() {
     const std::uint64_t n = count(1 << 20);
     need(n);
-    std::string s = buf_.substr(pos_, n);
+    std::string s(buf_.substr(pos_, n));
     pos_ += n;
     return s;
   }
@@ -97,7 +98,7 @@ class Reader {
   void need(std::size_t n) {
     if (pos_ + n > buf_.size()) throw std::runtime_error("truncated");
   }
-  std::string buf_;
+  std::string_view buf_;  // the caller keeps the bytes alive
   std::size_t pos_ = 0;
 };
 
@@ -127,8 +128,9 @@ Status read_checkpoint(const std::string& path, DdpgLearner& learner, Checkpoint
   if (!in) return {StatusCode::io_error, "cannot open checkpoint '" + path + "'"};
   std::stringstream ss;
   ss << in.rdbuf();
+  const std::string bytes = ss.str();
   try {
-    Reader r(ss.str());
+    Reader r(bytes);
     char magic[8];
     for (char& c : magic) r.pod(c);
     if (std::memcmp(magic, kMagic, 8) != 0) return {StatusCode::parse_error, path + ": not an agv checkpoint"};
