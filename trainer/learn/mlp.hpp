@@ -1,5 +1,6 @@
 #pragma once
-// A multilayer perceptron on Eigen with batched forward and backward passes.
+// A multilayer perceptron on Eigen with batched forward and backward passes
+// (the GEMMs go to OpenBLAS, see mlp.cpp).
 // Activations are stored column-per-sample (features x batch), so every layer
 // is one GEMM: Z = W X + b. Weight init: uniform(+-1/sqrt(fan_in)) for hidden
 // layers (PyTorch's nn.Linear default) and uniform(+-3e-3) for the output
