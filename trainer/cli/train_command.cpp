@@ -23,6 +23,7 @@ struct TrainArgs {
   bool resume = false, json = false;
   std::string publish_key, model_id = "agv_actor";
   int domain = 0, local_workers = -1;
+  long version_base = 0;
   bool remote = false;
 };
 
@@ -42,6 +43,7 @@ int run_train(const TrainArgs& a) {
   opts.max_minutes = a.minutes;
   opts.resume = a.resume;
   opts.local_workers = a.local_workers;
+  opts.version_base = a.version_base;
   opts.remote_domain = a.remote ? a.domain : -1;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
@@ -110,6 +112,8 @@ Runner add_train_command(CLI::App& app) {
   sub->add_option("--local-workers", args->local_workers, "Worker threads here (default threads - 1; 0 with --remote-workers)")
       ->check(CLI::Range(0, 64));
   sub->add_flag("--remote-workers", args->remote, "Also learn from `agv worker`s publishing on --domain");
+  sub->add_option("--version-base", args->version_base, "Exported versions start above this (vehicles refuse downgrades)")
+      ->check(CLI::NonNegativeNumber);
   return [args] { return run_train(*args); };
 }
 

@@ -288,7 +288,7 @@ class Run {
     a.layers = learner_.actor().to_dense();
     a.spec = spec_;
     a.action = action_;
-    a.model_version = ++exports_;
+    a.model_version = opts_.version_base + ++exports_;
     a.training_step = learner_.updates();
     a.extra_metadata = {{"agv.algorithm", cfg_.learner.td3 ? "td3" : "ddpg"}, {"agv.seed", std::to_string(cfg_.seed)},
                         {"agv.env_steps", std::to_string(shared_.env_steps)}};

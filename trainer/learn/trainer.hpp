@@ -23,6 +23,7 @@ struct TrainOptions {
   bool progress = true;      // a progress line on stderr
   int local_workers = -1;    // worker threads here (-1: threads - 1, at least 1; 0: remote workers only)
   int remote_domain = -1;    // >= 0: also learn from `agv worker`s publishing on this DDS domain
+  long version_base = 0;     // exported model versions are version_base + 1, + 2, ... (vehicles refuse downgrades)
 };
 
 struct ExportedModel {
