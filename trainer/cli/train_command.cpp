@@ -1,5 +1,6 @@
 // agv train: the training service (see learn/trainer.hpp).
 #include <csignal>
+#include <algorithm>
 #include <fstream>
 #include <optional>
 #include <cstdio>
@@ -24,6 +25,7 @@ struct TrainArgs {
   std::string publish_key, model_id = "agv_actor";
   int domain = 0, local_workers = -1;
   long version_base = 0;
+  bool push_improving = false;
   bool remote = false;
 };
 
@@ -64,8 +66,12 @@ int run_train(const TrainArgs& a) {
     key.emplace(std::move(k).value());
     publisher.emplace(std::move(p).value());
   }
+  double best_pushed = -1.0;
   auto on_export = [&](const learn::ExportedModel& e) {
     if (!publisher) return;
+    // Optionally push only exports that beat every earlier one on validation.
+    if (a.push_improving && e.eval_success <= best_pushed) return;
+    best_pushed = std::max(best_pushed, e.eval_success);
     std::ifstream in(e.path, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), {});
     const Status s = publisher->publish(a.model_id, static_cast<std::uint64_t>(e.version), dds::as_bytes(bytes), *key, StateSpec{});
@@ -112,6 +118,7 @@ Runner add_train_command(CLI::App& app) {
   sub->add_option("--local-workers", args->local_workers, "Worker threads here (default threads - 1; 0 with --remote-workers)")
       ->check(CLI::Range(0, 64));
   sub->add_flag("--remote-workers", args->remote, "Also learn from `agv worker`s publishing on --domain");
+  sub->add_flag("--push-improving", args->push_improving, "Push an export only when its validation success beats every earlier push");
   sub->add_option("--version-base", args->version_base, "Exported versions start above this (vehicles refuse downgrades)")
       ->check(CLI::NonNegativeNumber);
   return [args] { return run_train(*args); };
