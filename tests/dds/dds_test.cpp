@@ -217,6 +217,15 @@ struct EventLog {
   }
 };
 
+// A vehicle on `domain` trusting `k`, starting on model version 0, logging
+// every event.
+Result<std::unique_ptr<PolicySubscriber>> start_vehicle(dds_domainid_t domain, const Keys& k, ModelSlot& slot, EventLog& log) {
+  SubscriberConfig sc;
+  sc.domain = domain;
+  sc.verifier = verifier_for(k);
+  return PolicySubscriber::start(sc, slot, [&log](const PolicyEvent& e) { log.add(e); });
+}
+
 TEST_F(DdsFixture, LateJoiningVehicleGetsTheNewestModelAndRefusesBadOnes) {
   Keys k;
   auto pub = PolicyPublisher::create(domain);
@@ -228,10 +237,7 @@ TEST_F(DdsFixture, LateJoiningVehicleGetsTheNewestModelAndRefusesBadOnes) {
   // The vehicle starts after both were written: transient-local, keep-last 1.
   ModelSlot slot(entry_for(actor_bytes(0, 0), 0));
   EventLog log;
-  SubscriberConfig sc;
-  sc.domain = domain;
-  sc.verifier = verifier_for(k);
-  auto sub = PolicySubscriber::start(sc, slot, [&](const PolicyEvent& e) { log.add(e); });
+  auto sub = start_vehicle(domain, k, slot, log);
   ASSERT_TRUE(sub.ok()) << sub.status().to_string();
   ASSERT_TRUE(log.wait_for(1, 10.0)) << "no model arrived";
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -272,10 +278,7 @@ TEST_F(DdsFixture, UnsignedAndWrongSpecUpdatesOverTheWire) {
   ASSERT_TRUE(pub.ok());
   ModelSlot slot(entry_for(actor_bytes(0, 0), 0));
   EventLog log;
-  SubscriberConfig sc;
-  sc.domain = domain;
-  sc.verifier = verifier_for(k);
-  auto sub = PolicySubscriber::start(sc, slot, [&](const PolicyEvent& e) { log.add(e); });
+  auto sub = start_vehicle(domain, k, slot, log);
   ASSERT_TRUE(sub.ok());
   ASSERT_TRUE(pub->wait_for_readers(1, 10.0));
   ASSERT_TRUE(pub->publish("agv_actor", 5, as_bytes(actor_bytes(1, 5)), k.stranger, StateSpec{}).ok());
