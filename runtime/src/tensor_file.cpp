@@ -40,17 +40,6 @@ Result<Tensor> read_tensor_file(const std::string& path) {
   return out;
 }
 
-Status write_tensor_file(const std::string& path, const Tensor& t) {
-  onnx::TensorProto p;
-  p.set_name(t.name);
-  p.set_data_type(onnx::TensorProto::FLOAT);
-  for (std::int64_t d : t.shape) p.add_dims(d);
-  p.set_raw_data(std::string(reinterpret_cast<const char*>(t.data.data()), t.data.size() * sizeof(float)));
-  std::ofstream out(path, std::ios::binary);
-  if (!out || !p.SerializeToOstream(&out)) return {StatusCode::io_error, "cannot write tensor file '" + path + "'"};
-  return Status::Ok();
-}
-
 bool all_close(const std::vector<float>& a, const std::vector<float>& b, double rtol, double atol, long* worst) {
   if (worst) *worst = -1;
   if (a.size() != b.size()) return false;

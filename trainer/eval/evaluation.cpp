@@ -89,7 +89,7 @@ double finite_mean(const std::vector<EpisodeMetrics>& eps, double EpisodeMetrics
 
 }  // namespace
 
-EvalSummary summarize(std::vector<EpisodeMetrics> episodes, std::vector<double> decision_us) {
+EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<double> decision_us) {
   EvalSummary s;
   s.episodes = static_cast<int>(episodes.size());
   if (episodes.empty()) return s;
@@ -123,7 +123,6 @@ EvalSummary summarize(std::vector<EpisodeMetrics> episodes, std::vector<double> 
     s.decision_p50_us = decision_us[decision_us.size() / 2];
     s.decision_p99_us = decision_us[static_cast<std::size_t>(0.99 * static_cast<double>(decision_us.size() - 1))];
   }
-  s.per_episode = std::move(episodes);
   return s;
 }
 
@@ -175,7 +174,7 @@ Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector
     decisions.insert(decisions.end(), rec.decision_us.begin(), rec.decision_us.end());
     if (records) records->push_back(std::move(rec));
   }
-  return summarize(std::move(episodes), std::move(decisions));
+  return summarize(episodes, std::move(decisions));
 }
 
 Result<EvalSummary> evaluate_model(const std::shared_ptr<const CompiledModel>& model, const std::vector<sim::Scenario>& scenarios,

@@ -50,10 +50,9 @@ struct EvalSummary {
   double mean_reward = 0;
   double mean_time_s = NAN, mean_path_ratio = NAN, mean_curvature_change = 0, mean_rms_jerk = 0, mean_return_distance = NAN;
   double decision_p50_us = 0, decision_p99_us = 0;
-  std::vector<EpisodeMetrics> per_episode;
 };
 
-EvalSummary summarize(std::vector<EpisodeMetrics> episodes, std::vector<double> decision_us = {});
+EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<double> decision_us = {});
 
 using PolicyFactory = std::function<Result<std::unique_ptr<policies::Policy>>()>;
 // The planners `agv eval --planner` knows: drl, drl+shield (the model through

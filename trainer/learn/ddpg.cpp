@@ -34,11 +34,12 @@ DdpgLearner::DdpgLearner(int state_size, int action_size, const LearnerConfig& c
   critic2_opt_ = Adam(critic2_, {cfg.critic_lr});
 }
 
-void DdpgLearner::critic_step(Mlp& critic, Adam& opt, const Matrix& sa, const Eigen::RowVectorXf& target, float& loss) {
+// Against target_ (eq. 7), set by update().
+void DdpgLearner::critic_step(Mlp& critic, Adam& opt, const Matrix& sa, float& loss) {
   const Matrix& q = critic.forward(sa);
-  const Eigen::RowVectorXf err = q.row(0) - target;
-  loss = err.squaredNorm() / static_cast<float>(err.size());
-  dq_ = (2.0f / static_cast<float>(err.size())) * err;
+  err_ = q.row(0) - target_;
+  loss = err_.squaredNorm() / static_cast<float>(err_.size());
+  dq_ = (2.0f / static_cast<float>(err_.size())) * err_;
   critic.backward(dq_, &g_, nullptr);
   opt.step(critic, g_);
 }
@@ -61,13 +62,13 @@ UpdateStats DdpgLearner::update(const Batch& b, sim::Rng& rng) {
     critic2_target_.predict(sa_next_, q2_next_);
     q1_next_ = q1_next_.cwiseMin(q2_next_);
   }
-  const Eigen::RowVectorXf target = b.r + cfg_.gamma * b.not_terminal.cwiseProduct(q1_next_.row(0));
+  target_ = b.r + cfg_.gamma * b.not_terminal.cwiseProduct(q1_next_.row(0));
 
   stack(b.s, b.a, sa_);
-  critic_step(critic1_, critic1_opt_, sa_, target, last_.critic_loss);
+  critic_step(critic1_, critic1_opt_, sa_, last_.critic_loss);
   if (cfg_.td3) {
     float loss2 = 0.0f;
-    critic_step(critic2_, critic2_opt_, sa_, target, loss2);
+    critic_step(critic2_, critic2_opt_, sa_, loss2);
     last_.critic_loss = 0.5f * (last_.critic_loss + loss2);
   }
   ++updates_;
@@ -78,7 +79,7 @@ UpdateStats DdpgLearner::update(const Batch& b, sim::Rng& rng) {
     stack(b.s, a, sa_);
     const Matrix& q = critic1_.forward(sa_);
     last_.actor_q = q.mean();
-    dq_ = Matrix::Constant(1, B, -1.0f / static_cast<float>(B));
+    dq_.setConstant(1, B, -1.0f / static_cast<float>(B));
     critic1_.backward(dq_, nullptr, &dsa_, S_);  // dL/dA only: the critic is not stepped here
     actor_.backward(dsa_, &g_, nullptr);
     actor_opt_.step(actor_, g_);

@@ -56,7 +56,7 @@ class DdpgLearner {
   State state();
 
  private:
-  void critic_step(Mlp& critic, Adam& opt, const Matrix& sa, const Eigen::RowVectorXf& target, float& loss);
+  void critic_step(Mlp& critic, Adam& opt, const Matrix& sa, float& loss);
 
   LearnerConfig cfg_;
   int S_, A_;
@@ -66,6 +66,7 @@ class DdpgLearner {
   UpdateStats last_;
   // Scratch reused across updates.
   Matrix sa_, a_next_, sa_next_, q1_next_, q2_next_, dq_, dsa_;
+  Eigen::RowVectorXf target_, err_;
   MlpGrad g_;
 };
 

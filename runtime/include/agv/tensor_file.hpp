@@ -16,7 +16,6 @@ struct Tensor {
 };
 
 Result<Tensor> read_tensor_file(const std::string& path);
-Status write_tensor_file(const std::string& path, const Tensor& t);
 
 // max |a - b| <= atol + rtol |b| elementwise (numpy.allclose); `worst` gets
 // the index of the largest violation, or -1.
