@@ -1,5 +1,6 @@
 // End-to-end tests of the `agv` command line: real binary, real files.
 #include <gtest/gtest.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fcntl.h>
 #include <fstream>
 #include <set>
 #include <nlohmann/json.hpp>
@@ -38,6 +40,36 @@ CommandResult agv(const std::string& args) {
   std::ifstream e(err_file);
   r.err.assign(std::istreambuf_iterator<char>(e), {});
   std::remove(err_file.c_str());
+  return r;
+}
+
+// Runs `agv` with exactly these arguments, no shell in between (names that
+// hold quotes and semicolons reach the program as they are).
+CommandResult agv_exec(const std::vector<std::string>& args) {
+  static int calls = 0;
+  const std::string base = std::string(AGV_TEST_TMP) + "/agv_cli_exec_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
+  std::vector<std::string> argv_s{AGV_BIN};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (base + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (base + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  CommandResult r;
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, AGV_BIN, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return r;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  for (auto [file, text] : {std::pair{base + ".out", &r.out}, std::pair{base + ".err", &r.err}}) {
+    std::ifstream in(file);
+    text->assign(std::istreambuf_iterator<char>(in), {});
+    std::remove(file.c_str());
+  }
   return r;
 }
 
@@ -201,6 +233,21 @@ TEST(AgvEval, AllPlannersOnASuiteKeyedByPlanner) {
   EXPECT_EQ(row.rfind("narrow-passage,tentacle-rule,5,", 0), 0u) << row;
   EXPECT_EQ(agv("eval --suite nowhere").exit_code, 2);
   EXPECT_EQ(agv("eval --model /etc/hostname").exit_code, 2);
+}
+
+TEST(AgvFigures, AFolderNameWithQuotesAndSemicolonsIsJustAName) {
+  // Once a shell command was built from --out: a quote ended the name and
+  // whatever followed ran. The name must reach the file system as it is.
+  const std::filesystem::path tmp = std::filesystem::path(AGV_TEST_TMP) / "figures_quoted";
+  std::filesystem::remove_all(tmp);
+  const std::filesystem::path canary = tmp / "INJECTED";
+  const std::filesystem::path out = tmp / ("it's; touch " + canary.string() + "; echo '\"x\"");
+  const CommandResult r = agv_exec({"figures", "--out", out.string(), "--episodes", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out / "fig4_paper_straight.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "fig5_paper_turn.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "success_vs_density.png"));
+  EXPECT_FALSE(std::filesystem::exists(canary)) << "a shell ran part of the folder name";
 }
 
 TEST(AgvHelp, EverySubcommandHasHelp) {

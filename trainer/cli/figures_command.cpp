@@ -3,6 +3,7 @@
 // training reward per episode, from a run's episodes.csv), and success rate
 // against obstacle density for every planner.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -90,8 +91,10 @@ Status density_figure(const std::string& path, const std::shared_ptr<const Compi
 int run_figures(const FiguresArgs& a) {
   auto model = CompiledModel::load_file(a.model);
   if (!model.ok()) return fail(model.status());
-  std::string cmd = "mkdir -p '" + a.out + "'";
-  if (std::system(cmd.c_str()) != 0) return fail({StatusCode::io_error, "cannot create '" + a.out + "'"});
+  // std::filesystem, never a shell: the folder name is the user's.
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) return fail({StatusCode::io_error, "cannot create '" + a.out + "': " + ec.message()});
   const struct {
     const char* suite;
     const char* file;
