@@ -46,3 +46,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/agv_runtimeConfigVe
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/agv_runtimeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/agv_runtimeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/agv_runtime)
+
+# Tests and benchmarks only (never installed): counts operator new calls.
+# An object library, so its operator new replaces the global one in every
+# program that links it.
+add_library(agv_alloc_counter OBJECT testing/alloc_counter.cpp)
+target_include_directories(agv_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)

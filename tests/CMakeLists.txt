@@ -9,9 +9,8 @@ add_executable(agv_runtime_tests
   runtime/global_path_test.cpp
   runtime/state_test.cpp
   runtime/action_test.cpp
-  runtime/alloc_counter.cpp
 )
-target_link_libraries(agv_runtime_tests PRIVATE agv_runtime GTest::gtest_main)
+target_link_libraries(agv_runtime_tests PRIVATE agv_runtime agv_alloc_counter GTest::gtest_main)
 gtest_discover_tests(agv_runtime_tests)
 
 if(AGV_BUILD_TRAINER)
@@ -20,9 +19,9 @@ if(AGV_BUILD_TRAINER)
     onnx/conformance_test.cpp
     onnx/model_test.cpp
     runtime/planner_test.cpp
-    runtime/alloc_counter.cpp
   )
-  target_link_libraries(agv_onnx_tests PRIVATE agv_runtime agv_export onnx_proto GTest::gtest_main Threads::Threads)
+  target_link_libraries(agv_onnx_tests PRIVATE agv_runtime agv_export agv_files agv_alloc_counter onnx_proto GTest::gtest_main
+                                               Threads::Threads)
   gtest_discover_tests(agv_onnx_tests)
 
   add_executable(agv_dds_tests dds/dds_test.cpp)
@@ -44,7 +43,7 @@ if(AGV_BUILD_TRAINER)
   set_tests_properties(dds.security_keeps_unauthenticated_participants_out PROPERTIES TIMEOUT 120)
 
   add_executable(make_test_actor tools/make_test_actor.cpp)
-  target_link_libraries(make_test_actor PRIVATE agv_export)
+  target_link_libraries(make_test_actor PRIVATE agv_export agv_files)
   # Vehicle software's view: install, find_package(agv_runtime), build the
   # example. (Not in the sanitizer build: the example is built without them.)
   if(NOT AGV_SANITIZE)
@@ -63,17 +62,17 @@ if(AGV_BUILD_TRAINER)
     sim/environment_test.cpp
     sim/random_scenario_test.cpp
   )
-  target_link_libraries(agv_sim_tests PRIVATE agv_sim GTest::gtest_main)
+  target_link_libraries(agv_sim_tests PRIVATE agv_sim agv_policies agv_eval GTest::gtest_main)
   target_compile_definitions(agv_sim_tests PRIVATE AGV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/trainer/scenarios")
   gtest_discover_tests(agv_sim_tests)
 
   add_executable(agv_learn_tests
     learn/mlp_test.cpp
     learn/replay_buffer_test.cpp
-    learn/trainer_test.cpp
+    service/training_service_test.cpp
     eval/evaluation_test.cpp
   )
-  target_link_libraries(agv_learn_tests PRIVATE agv_learn GTest::gtest_main)
+  target_link_libraries(agv_learn_tests PRIVATE agv_service agv_learn agv_eval agv_export GTest::gtest_main)
   target_compile_definitions(agv_learn_tests PRIVATE AGV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}" AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(agv_learn_tests)
 

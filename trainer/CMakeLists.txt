@@ -1,57 +1,104 @@
-# The trainer side: simulator, scripted policies, evaluation, pictures and the
-# `agv` command. Links what the runtime must not: yaml-cpp, OpenCV, CHOLMOD.
+# The trainer side: one library per folder, from the bottom up; the `agv`
+# command on top. Links what the runtime must not: yaml-cpp, OpenCV, CHOLMOD.
+#
+# The build enforces the layers: a folder's headers ("learn/mlp.hpp") are
+# reachable only through its own target. Each target gets an include root in
+# the build tree holding one link, to its own folder, so a file can include
+# only folders its target links (PUBLIC where its headers need them, PRIVATE
+# otherwise): `learn/` cannot include `eval/`, `export/` or `service/`.
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(OPENBLAS_LIBRARY openblas REQUIRED)
 
-add_library(agv_sim
-  sim/scenario.cpp
-  sim/path_smoother.cpp
-  sim/footprint.cpp
-  sim/laser_scanner.cpp
-  sim/environment.cpp
-  sim/random_scenario.cpp
-  policies/scripted_policies.cpp
-  policies/apf_policy.cpp
-  eval/episode.cpp
-)
-target_include_directories(agv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(agv_sim PUBLIC agv_runtime yaml-cpp ${CHOLMOD_LIBRARY})
-target_compile_options(agv_sim PRIVATE $<$<CONFIG:Release>:-O3>)
+set(AGV_INCLUDE_ROOTS ${CMAKE_CURRENT_BINARY_DIR}/include)
+
+# agv_folder(TARGET FOLDER [SOURCES ...] [PUBLIC ...] [PRIVATE ...]):
+# a library of FOLDER's sources (INTERFACE when there are none).
+function(agv_folder target folder)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(root ${AGV_INCLUDE_ROOTS}/${folder})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  if(ARG_SOURCES)
+    add_library(${target} ${ARG_SOURCES})
+    target_include_directories(${target} PUBLIC ${root})
+    target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O3>)
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${root})
+    target_link_libraries(${target} INTERFACE ${ARG_PUBLIC})
+  endif()
+endfunction()
+
+# Bottom: a dense network as a value; files written whole.
+agv_folder(agv_nn nn PUBLIC Eigen3::Eigen)
+agv_folder(agv_files files SOURCES files/atomic_file.cpp PUBLIC agv_runtime)
+
+# The workshop simulator.
+agv_folder(agv_sim sim
+  SOURCES sim/scenario.cpp sim/path_smoother.cpp sim/footprint.cpp sim/laser_scanner.cpp sim/environment.cpp
+          sim/random_scenario.cpp
+  PUBLIC agv_runtime
+  PRIVATE yaml-cpp ${CHOLMOD_LIBRARY})
+target_include_directories(agv_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
+
+# Scripted baselines (tentacle rule, APF) behind the simulator's policy interface.
+agv_folder(agv_policies policies
+  SOURCES policies/scripted_policies.cpp policies/apf_policy.cpp
+  PUBLIC agv_runtime
+  PRIVATE agv_sim)
+
+# Episodes, metrics, suites: judging any policy, the runtime's Planner included.
+agv_folder(agv_eval eval
+  SOURCES eval/episode.cpp eval/evaluation.cpp eval/suites.cpp
+  PUBLIC agv_sim agv_policies agv_runtime)
+target_compile_definitions(agv_eval PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 # Writing ONNX models (the trainer's export; also used by tests and benchmarks).
-add_library(agv_export export/mlp_onnx.cpp export/actor_export.cpp)
-target_include_directories(agv_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agv_export PUBLIC agv_runtime Eigen3::Eigen PRIVATE onnx_proto protobuf::libprotobuf)
+agv_folder(agv_export export
+  SOURCES export/mlp_onnx.cpp export/actor_export.cpp
+  PUBLIC agv_nn agv_runtime
+  PRIVATE onnx_proto protobuf::libprotobuf)
 
-add_library(agv_viz viz/scene_png.cpp viz/plot_png.cpp)
-target_include_directories(agv_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agv_viz PUBLIC agv_sim opencv_core opencv_imgproc opencv_imgcodecs)
+# Pictures (OpenCV): scenes, plots, the paper's figures.
+agv_folder(agv_viz viz
+  SOURCES viz/scene_png.cpp viz/plot_png.cpp viz/training_reward.cpp
+  PUBLIC agv_eval opencv_core
+  PRIVATE agv_sim opencv_imgproc opencv_imgcodecs)
 
-# Learning: MLPs, Adam, replay, DDPG/TD3, the training service, evaluation.
-find_package(Threads REQUIRED)
-add_library(agv_learn
-  learn/mlp.cpp
-  learn/replay_buffer.cpp
-  learn/ddpg.cpp
-  learn/train_config.cpp
-  learn/collector.cpp
-  learn/checkpoint.cpp
-  learn/trainer.cpp
-  net/experience_link.cpp
-  eval/evaluation.cpp
-  eval/suites.cpp
-)
-target_include_directories(agv_learn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(agv_learn PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-find_library(OPENBLAS_LIBRARY openblas REQUIRED)
-target_link_libraries(agv_learn PUBLIC agv_sim agv_export agv_viz agv_runtime_dds Threads::Threads PRIVATE ${OPENBLAS_LIBRARY})
-target_compile_options(agv_learn PRIVATE $<$<CONFIG:Release>:-O3>)
+# Learning algorithms only: MLP, Adam, replay, DDPG/TD3, collector, checkpoints.
+agv_folder(agv_learn learn
+  SOURCES learn/mlp.cpp learn/replay_buffer.cpp learn/ddpg.cpp learn/train_config.cpp learn/collector.cpp
+          learn/checkpoint.cpp
+  PUBLIC agv_nn agv_sim agv_runtime
+  PRIVATE agv_files yaml-cpp Threads::Threads ${OPENBLAS_LIBRARY})
 
+# Experience over DDS from remote workers.
+agv_folder(agv_net net
+  SOURCES net/experience_link.cpp
+  PUBLIC agv_learn agv_runtime_dds)
+
+# The training service: loop + rate limiter, run log, export and evaluate.
+agv_folder(agv_service service
+  SOURCES service/rate_limiter.cpp service/run_log.cpp service/model_export.cpp service/training_service.cpp
+  PUBLIC agv_learn
+  PRIVATE agv_eval agv_export agv_files agv_net agv_viz Threads::Threads)
+
+# Google Benchmark suites behind `agv bench`.
+agv_folder(agv_bench bench
+  SOURCES bench/sim_bench.cpp bench/runtime_bench.cpp bench/learner_bench.cpp
+  PUBLIC benchmark::benchmark
+  PRIVATE agv_eval agv_export agv_learn agv_alloc_counter)
+target_compile_definitions(agv_bench PRIVATE AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The front door.
 add_executable(agv
   cli/main.cpp
   cli/scenario_arg.cpp
@@ -64,12 +111,12 @@ add_executable(agv
   cli/dds_commands.cpp
   cli/worker_command.cpp
   cli/figures_command.cpp
-  bench/sim_bench.cpp
-  bench/runtime_bench.cpp
-  bench/learner_bench.cpp
-  bench/alloc_counter.cpp
 )
+file(MAKE_DIRECTORY ${AGV_INCLUDE_ROOTS}/cli)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/cli ${AGV_INCLUDE_ROOTS}/cli/cli SYMBOLIC)
+target_include_directories(agv PRIVATE ${AGV_INCLUDE_ROOTS}/cli)
 target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
                                        AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(agv PRIVATE agv_runtime_dds agv_learn agv_sim agv_viz agv_export CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark)
+target_link_libraries(agv PRIVATE agv_service agv_bench agv_alloc_counter agv_net agv_eval agv_viz agv_export agv_sim agv_runtime_dds agv_runtime
+                                  CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -72,7 +72,7 @@ TEST(Metrics, MeasureAStraightDriveExactly) {
   ASSERT_TRUE(env.ok());
   const sim::Environment initial = *env;
   auto policy = policies::make_straight_policy(0.5);
-  StateBuilder builder(state_spec_for({}));
+  StateBuilder builder(sim::state_spec_for({}));
   const EpisodeRecord rec = run_episode(*env, *policy, builder);
   const EpisodeMetrics m = measure(initial, rec);
   EXPECT_EQ(m.outcome, sim::Outcome::success);

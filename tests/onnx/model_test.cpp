@@ -10,9 +10,10 @@
 #include <random>
 #include <thread>
 
-#include "../runtime/alloc_counter.hpp"
+#include "agv/testing/alloc_counter.hpp"
 #include "agv/onnx_model.hpp"
 #include "export/mlp_onnx.hpp"
+#include "files/atomic_file.hpp"
 
 namespace agv {
 namespace {
@@ -75,7 +76,7 @@ TEST(OnnxModel, RunAllocatesNothing) {
   Session session(*model);
   std::vector<float> x(64, 0.1f), y(4);
   ASSERT_TRUE(session.run(x, y).ok());
-  const std::size_t before = test::allocations();
+  const std::size_t before = testing::allocations();
   Eigen::internal::set_is_malloc_allowed(false);  // Eigen asserts on any heap use
   for (int i = 0; i < 100; ++i) {
     x[i % 64] += 0.01f;
@@ -83,7 +84,7 @@ TEST(OnnxModel, RunAllocatesNothing) {
     if (!s.ok()) ADD_FAILURE() << s.to_string();
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(test::allocations() - before, 0u);
+  EXPECT_EQ(testing::allocations() - before, 0u);
 }
 
 TEST(OnnxModel, OneModelManySessionsAcrossThreads) {
@@ -112,7 +113,7 @@ TEST(OnnxModel, RejectsBadRunBuffers) {
 
 TEST(OnnxModel, TheExportPassesOnnxChecker) {
   const std::string path = ::testing::TempDir() + "/agv_checker_model.onnx";
-  ASSERT_TRUE(exporter::write_file_atomic(path, *exporter::mlp_to_onnx(random_mlp({52, 64, 64, 4}, 6))).ok());
+  ASSERT_TRUE(files::write_file_atomic(path, *exporter::mlp_to_onnx(random_mlp({52, 64, 64, 4}, 6))).ok());
   const std::string cmd = "/usr/bin/python3 -c \"import onnx; onnx.checker.check_model(onnx.load('" + path + "'))\"";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << "onnx.checker refused the exported model (python3-onnx installed?)";
 }

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "agv/model_contract.hpp"
-#include "alloc_counter.hpp"
+#include "agv/testing/alloc_counter.hpp"
 #include "export/actor_export.hpp"
 
 namespace agv {
@@ -154,11 +154,11 @@ TEST(Planner, DecideAllocatesNothing) {
   const Pose2 pose{2, 0, 0};
   const auto scan = scan_of(cfg, pose, {{{2.8, 0.1}, 0.15}});  // the shield works too
   (void)planner->decide(scan, pose, path);
-  const std::size_t before = test::allocations();
+  const std::size_t before = testing::allocations();
   Eigen::internal::set_is_malloc_allowed(false);
   for (int i = 0; i < 200; ++i) (void)planner->decide(scan, {2.0 + 0.001 * i, 0.01, 0.0}, path);
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(test::allocations() - before, 0u);
+  EXPECT_EQ(testing::allocations() - before, 0u);
 }
 
 // --- refusing models ------------------------------------------------------------

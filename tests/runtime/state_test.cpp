@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "agv/state_builder.hpp"
-#include "alloc_counter.hpp"
+#include "agv/testing/alloc_counter.hpp"
 
 namespace agv {
 namespace {
@@ -122,12 +122,12 @@ TEST_F(Fixture, BuildAllocatesNothingAfterPrepare) {
   b.prepare(path);
   ranges[100] = 2.0f;
   ASSERT_TRUE(b.build({ranges, Pose2{2, 0.1, 0.05}, 0.5, &path, -1}, state).ok());  // warm
-  const std::size_t before = test::allocations();
+  const std::size_t before = testing::allocations();
   for (int i = 0; i < 100; ++i) {
     const Status s = b.build({ranges, Pose2{2.0 + 0.01 * i, 0.1, 0.05}, 0.5, &path, -1}, state);
     ASSERT_TRUE(s.ok());
   }
-  EXPECT_EQ(test::allocations() - before, 0u);
+  EXPECT_EQ(testing::allocations() - before, 0u);
 }
 
 TEST_F(Fixture, GoalCapsTheTarget) {

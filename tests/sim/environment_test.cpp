@@ -23,7 +23,7 @@ Scenario straight_aisle() {
 }
 
 eval::EpisodeRecord run(Environment& env, policies::Policy& policy) {
-  StateBuilder builder(eval::state_spec_for(env.config()));
+  StateBuilder builder(sim::state_spec_for(env.config()));
   return eval::run_episode(env, policy, builder);
 }
 
@@ -54,7 +54,7 @@ TEST(Environment, TentacleRuleSucceedsOnBothPaperScenarios) {
     ASSERT_TRUE(sc.ok());
     auto env = Environment::create(*sc, {});
     ASSERT_TRUE(env.ok());
-    auto policy = policies::make_tentacle_rule_policy(eval::state_spec_for(env->config()), {});
+    auto policy = policies::make_tentacle_rule_policy(sim::state_spec_for(env->config()), {});
     const eval::EpisodeRecord rec = run(*env, *policy);
     EXPECT_EQ(rec.outcome, Outcome::success) << name << ": " << to_string(rec.outcome);
     EXPECT_FALSE(rec.contact);
@@ -182,8 +182,8 @@ TEST(Environment, SeededEpisodesRepeatExactly) {
     auto a = Environment::create(sc, {});
     auto b = Environment::create(sc, {});
     ASSERT_TRUE(a.ok() && b.ok()) << a.status().to_string();
-    auto pa = policies::make_tentacle_rule_policy(eval::state_spec_for(a->config()), {});
-    auto pb = policies::make_tentacle_rule_policy(eval::state_spec_for(b->config()), {});
+    auto pa = policies::make_tentacle_rule_policy(sim::state_spec_for(a->config()), {});
+    auto pb = policies::make_tentacle_rule_policy(sim::state_spec_for(b->config()), {});
     const auto ra = run(*a, *pa), rb = run(*b, *pb);
     ASSERT_EQ(ra.trajectory.size(), rb.trajectory.size());
     for (std::size_t i = 0; i < ra.trajectory.size(); ++i) {

@@ -55,8 +55,8 @@ TEST(RandomScenario, TheTentacleRuleSolvesMostStaticLayouts) {
   for (int seed = 0; seed < n; ++seed) {
     auto env = Environment::create(random_scenario(rc, 1000 + seed), {});
     ASSERT_TRUE(env.ok());
-    auto policy = policies::make_tentacle_rule_policy(eval::state_spec_for(env->config()), {});
-    StateBuilder builder(eval::state_spec_for(env->config()));
+    auto policy = policies::make_tentacle_rule_policy(sim::state_spec_for(env->config()), {});
+    StateBuilder builder(sim::state_spec_for(env->config()));
     success += eval::run_episode(*env, *policy, builder).outcome == Outcome::success;
   }
   EXPECT_GE(success, 80) << "the generated layouts should be solvable";

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "export/actor_export.hpp"
+#include "files/atomic_file.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
     a.layers.push_back(L);
   }
   auto bytes = agv::exporter::export_actor(a);
-  if (!bytes.ok() || !agv::exporter::write_file_atomic(argv[1], *bytes).ok()) {
+  if (!bytes.ok() || !agv::files::write_file_atomic(argv[1], *bytes).ok()) {
     std::fprintf(stderr, "make_test_actor: cannot write %s\n", argv[1]);
     return 1;
   }

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <vector>
 
-#include "bench/alloc_counter.hpp"
+#include "agv/testing/alloc_counter.hpp"
 
 namespace agv::bench {
 
@@ -17,7 +17,7 @@ void measure_latency(benchmark::State& state, F&& call) {
   std::vector<double> samples;
   samples.reserve(1 << 22);
   for (int i = 0; i < 100; ++i) call();  // warm caches and lazy setup
-  const std::size_t allocs_before = allocations();
+  const std::size_t allocs_before = testing::allocations();
   std::size_t calls = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -26,7 +26,7 @@ void measure_latency(benchmark::State& state, F&& call) {
     if (samples.size() < samples.capacity()) samples.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     ++calls;
   }
-  const std::size_t allocs = allocations() - allocs_before;
+  const std::size_t allocs = testing::allocations() - allocs_before;
   std::sort(samples.begin(), samples.end());
   auto pct = [&](double p) { return samples.empty() ? 0.0 : samples[static_cast<std::size_t>(p * (samples.size() - 1))]; };
   state.counters["p50_us"] = pct(0.50);

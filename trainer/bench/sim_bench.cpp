@@ -51,7 +51,7 @@ void BM_SimStep(benchmark::State& state, bool turn) {
 void BM_SimStepWithState(benchmark::State& state, bool turn) {
   const sim::Environment initial = bench_environment(turn);
   sim::Environment env = initial;
-  const StateSpec spec = eval::state_spec_for(initial.config());
+  const StateSpec spec = sim::state_spec_for(initial.config());
   StateBuilder builder(spec);
   builder.prepare(initial.path());
   std::vector<float> ranges(spec.laser.beams), s(spec.size());

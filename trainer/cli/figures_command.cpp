@@ -4,14 +4,13 @@
 // against obstacle density for every planner.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "cli/commands.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/suites.hpp"
 #include "viz/plot_png.hpp"
 #include "viz/scene_png.hpp"
+#include "viz/training_reward.hpp"
 
 namespace agv::cli {
 namespace {
@@ -48,22 +47,9 @@ Status paper_figure(const std::string& suite, const std::string& path, const std
 }
 
 Status reward_figure(const std::string& run_dir, const std::string& path) {
-  std::ifstream in(run_dir + "/episodes.csv");
-  if (!in) return {StatusCode::io_error, "no episodes.csv in '" + run_dir + "'"};
-  std::string line;
-  std::getline(in, line);
-  std::vector<double> x, y;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell[3];
-    for (auto& c : cell) std::getline(ss, c, ',');
-    x.push_back(std::atof(cell[0].c_str()));
-    y.push_back(std::atof(cell[2].c_str()));
-  }
-  const cv::Mat img = viz::plot_lines({{"episode reward", x, y, {200, 170, 120}, 1},
-                                       {"moving average (100)", x, viz::moving_average(y, 100), {150, 40, 20}, 2}},
-                                      {"Fig. 3: training reward per episode", "episode", "reward"});
-  return viz::write_png(path, img);
+  auto rewards = viz::read_episode_rewards(run_dir + "/episodes.csv");
+  if (!rewards.ok()) return rewards.status();
+  return viz::write_png(path, viz::draw_training_reward(*rewards));
 }
 
 Status density_figure(const std::string& path, const std::shared_ptr<const CompiledModel>& model, int episodes, std::uint64_t seed) {

@@ -34,7 +34,7 @@ int run_sim(const SimArgs& a) {
   if (!env.ok()) return fail(Status{env.status().code(), scenario->name + ": " + env.status().message()});
   const sim::Environment initial = *env;
 
-  const StateSpec spec = eval::state_spec_for(cfg);
+  const StateSpec spec = sim::state_spec_for(cfg);
   std::unique_ptr<policies::Policy> policy;
   if (a.policy == "straight") policy = policies::make_straight_policy(cfg.speed);
   else policy = policies::make_tentacle_rule_policy(spec, {});

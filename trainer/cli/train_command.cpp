@@ -1,4 +1,4 @@
-// agv train: the training service (see learn/trainer.hpp).
+// agv train: the training service (see service/training_service.hpp).
 #include <csignal>
 #include <algorithm>
 #include <fstream>
@@ -9,7 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "agv/dds/policy_publisher.hpp"
-#include "learn/trainer.hpp"
+#include "service/training_service.hpp"
 
 namespace agv::cli {
 namespace {
@@ -29,7 +29,7 @@ struct TrainArgs {
   bool remote = false;
 };
 
-extern "C" void request_stop(int) { learn::g_stop_requested.store(true); }
+extern "C" void request_stop(int) { service::g_stop_requested.store(true); }
 
 int run_train(const TrainArgs& a) {
   auto cfg = learn::load_train_config(a.config);
@@ -38,7 +38,7 @@ int run_train(const TrainArgs& a) {
     return 2;
   }
   if (a.seed >= 0) cfg->seed = static_cast<std::uint64_t>(a.seed);
-  learn::TrainOptions opts;
+  service::TrainOptions opts;
   opts.out_dir = a.out;
   opts.threads = a.threads;
   opts.max_updates = a.steps;
@@ -67,19 +67,17 @@ int run_train(const TrainArgs& a) {
     publisher.emplace(std::move(p).value());
   }
   double best_pushed = -1.0;
-  auto on_export = [&](const learn::ExportedModel& e) {
+  auto on_export = [&](const service::ExportedModel& e) {
     if (!publisher) return;
     // Optionally push only exports that beat every earlier one on validation.
     if (a.push_improving && e.eval_success <= best_pushed) return;
     best_pushed = std::max(best_pushed, e.eval_success);
-    std::ifstream in(e.path, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
-    const Status s = publisher->publish(a.model_id, static_cast<std::uint64_t>(e.version), dds::as_bytes(bytes), *key, StateSpec{});
+    const Status s = publisher->publish(a.model_id, static_cast<std::uint64_t>(e.version), dds::as_bytes(e.onnx), *key, StateSpec{});
     if (!s.ok()) std::fprintf(stderr, "\nagv train: publishing version %ld failed: %s\n", e.version, s.message().c_str());
     (void)publisher->publish_status("trainer", static_cast<std::uint64_t>(e.updates), 0, static_cast<std::uint64_t>(e.version),
                                     e.eval_success);
   };
-  auto summary = learn::train(*cfg, opts, on_export);
+  auto summary = service::train(*cfg, opts, on_export);
   if (!summary.ok()) {
     std::fprintf(stderr, "agv train: %s\n", summary.status().message().c_str());
     return 2;

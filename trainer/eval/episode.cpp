@@ -4,14 +4,6 @@
 
 namespace agv::eval {
 
-StateSpec state_spec_for(const sim::EnvConfig& cfg) {
-  StateSpec spec;
-  spec.laser = cfg.laser;
-  spec.zones = cfg.zones;
-  spec.speed_max = cfg.speed;
-  return spec;
-}
-
 namespace {
 
 FanSnapshot snapshot(const sim::Environment& env, const TentacleFamily& fam, int chosen) {

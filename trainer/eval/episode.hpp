@@ -11,10 +11,6 @@
 
 namespace agv::eval {
 
-// The state spec that matches a simulator configuration (same laser, zones
-// and speed), with the default reference tentacles.
-StateSpec state_spec_for(const sim::EnvConfig& cfg);
-
 struct FanSnapshot {
   Pose2 pose;
   std::vector<double> curvatures;

@@ -137,7 +137,7 @@ std::vector<std::string> planner_names() { return {"drl", "drl+shield", "tentacl
 
 Result<PolicyFactory> planner_factory(const std::string& name, const std::shared_ptr<const CompiledModel>& model,
                                       const sim::EnvConfig& env_cfg) {
-  const StateSpec spec = state_spec_for(env_cfg);
+  const StateSpec spec = sim::state_spec_for(env_cfg);
   if (name == "tentacle-rule")
     return PolicyFactory([spec]() -> Result<std::unique_ptr<policies::Policy>> { return policies::make_tentacle_rule_policy(spec, {}); });
   if (name == "apf")
@@ -159,7 +159,7 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
 
 Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios, const sim::EnvConfig& env_cfg,
                              std::vector<EpisodeRecord>* records, int fan_every) {
-  const StateSpec spec = state_spec_for(env_cfg);
+  const StateSpec spec = sim::state_spec_for(env_cfg);
   std::vector<EpisodeMetrics> episodes;
   std::vector<double> decisions;
   for (const sim::Scenario& sc : scenarios) {

@@ -6,21 +6,6 @@
 
 namespace agv::exporter {
 
-Eigen::VectorXf forward(const std::vector<DenseLayer>& layers, const Eigen::VectorXf& x) {
-  Eigen::VectorXf h = x;
-  for (const DenseLayer& L : layers) {
-    h = L.weight * h + L.bias;
-    switch (L.activation) {
-      case Activation::relu: h = h.cwiseMax(0.0f); break;
-      case Activation::tanh: h = h.array().tanh().matrix(); break;
-      case Activation::sigmoid: h = (1.0f / (1.0f + (-h.array()).exp())).matrix(); break;
-      case Activation::leaky_relu: h = (h.array() >= 0.0f).select(h.array(), 0.01f * h.array()).matrix(); break;
-      case Activation::none: break;
-    }
-  }
-  return h;
-}
-
 Eigen::VectorXf golden_state(int size) {
   Eigen::VectorXf x(size);
   for (int i = 0; i < size; ++i) x(i) = static_cast<float>(0.5 + 0.5 * std::sin(1.7 * i + 0.3));
@@ -40,7 +25,7 @@ Result<std::string> export_actor(const ActorExport& a) {
   m.metadata[metadata_keys::model_version] = std::to_string(a.model_version);
   m.metadata[metadata_keys::training_step] = std::to_string(a.training_step);
   const Eigen::VectorXf in = golden_state(a.spec.size());
-  const Eigen::VectorXf out = forward(a.layers, in);
+  const Eigen::VectorXf out = nn::forward(a.layers, in);
   m.metadata[metadata_keys::golden_input] = format_floats({in.data(), static_cast<std::size_t>(in.size())});
   m.metadata[metadata_keys::golden_output] = format_floats({out.data(), static_cast<std::size_t>(out.size())});
   return mlp_to_onnx(m);

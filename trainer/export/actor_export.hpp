@@ -22,8 +22,6 @@ struct ActorExport {
   std::map<std::string, std::string> extra_metadata;  // e.g. algorithm, seed
 };
 
-// The forward pass the golden output comes from (float, Eigen).
-Eigen::VectorXf forward(const std::vector<DenseLayer>& layers, const Eigen::VectorXf& x);
 // A fixed, non-trivial state vector for the golden pair.
 Eigen::VectorXf golden_state(int size);
 

@@ -2,10 +2,6 @@
 
 #include <onnx/onnx_pb.h>
 
-#include <cstdio>
-#include <fcntl.h>
-#include <unistd.h>
-
 namespace agv::exporter {
 namespace {
 
@@ -97,29 +93,6 @@ Result<std::string> mlp_to_onnx(const MlpModel& m) {
   std::string bytes;
   if (!model.SerializeToString(&bytes)) return Status{StatusCode::internal, "could not serialize the model"};
   return bytes;
-}
-
-Status write_file_atomic(const std::string& path, const std::string& bytes) {
-  // temp file, fsync, rename: a reader sees the old file or the new one, never half.
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) return {StatusCode::io_error, "cannot create '" + tmp + "'"};
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n <= 0) {
-      ::close(fd);
-      std::remove(tmp.c_str());
-      return {StatusCode::io_error, "cannot write '" + tmp + "'"};
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    std::remove(tmp.c_str());
-    return {StatusCode::io_error, "cannot flush '" + tmp + "'"};
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) return {StatusCode::io_error, "cannot rename '" + tmp + "' to '" + path + "'"};
-  return Status::Ok();
 }
 
 }  // namespace agv::exporter

@@ -3,22 +3,17 @@
 // model: opset 13, initializers in raw_data, Gemm with transB = 1 (the
 // PyTorch layout, B = W of shape out x in), metadata_props for the model card.
 // Readable by onnx.checker and any ONNX runtime.
-#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "agv/status.hpp"
+#include "nn/dense_layer.hpp"
 
 namespace agv::exporter {
 
-enum class Activation { none, relu, tanh, sigmoid, leaky_relu };
-
-struct DenseLayer {
-  Eigen::MatrixXf weight;  // out x in
-  Eigen::VectorXf bias;    // out
-  Activation activation = Activation::relu;
-};
+using nn::Activation;
+using nn::DenseLayer;
 
 struct MlpModel {
   std::vector<DenseLayer> layers;
@@ -31,6 +26,5 @@ struct MlpModel {
 
 // Serialized ModelProto bytes, or a status when the layers do not chain.
 Result<std::string> mlp_to_onnx(const MlpModel& model);
-Status write_file_atomic(const std::string& path, const std::string& bytes);
 
 }  // namespace agv::exporter

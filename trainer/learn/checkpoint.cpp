@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "export/mlp_onnx.hpp"
+#include "files/atomic_file.hpp"
 
 namespace agv::learn {
 namespace {
@@ -120,7 +120,7 @@ Status write_checkpoint(const std::string& path, DdpgLearner& learner, const Che
     w.pod(d.replay_inserted);
     w.floats(d.replay.data(), d.replay.size());
   }
-  return exporter::write_file_atomic(path, w.bytes());
+  return files::write_file_atomic(path, w.bytes());
 }
 
 Status read_checkpoint(const std::string& path, DdpgLearner& learner, CheckpointData& d) {

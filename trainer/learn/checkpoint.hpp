@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "agv/status.hpp"
 #include "learn/ddpg.hpp"
 
 namespace agv::learn {

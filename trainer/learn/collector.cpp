@@ -2,13 +2,12 @@
 
 #include <algorithm>
 
-#include "eval/episode.hpp"
 
 namespace agv::learn {
 
 Collector::Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
                      const ActionDecodeConfig& action, std::uint64_t seed)
-    : scenarios_(scenarios), env_cfg_(env_cfg), action_(action), spec_(eval::state_spec_for(env_cfg)), builder_(spec_),
+    : scenarios_(scenarios), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)), builder_(spec_),
       rng_(seed) {
   ranges_.resize(spec_.laser.beams);
   next_state_.resize(spec_.size());

@@ -25,16 +25,6 @@ void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c) {
               static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), 0.0f, c.data(), m);
 }
 
-void activate(Activation a, Matrix& z) {
-  switch (a) {
-    case Activation::relu: z = z.cwiseMax(0.0f); break;
-    case Activation::tanh: z = z.array().tanh().matrix(); break;
-    case Activation::sigmoid: z = (1.0f / (1.0f + (-z.array()).exp())).matrix(); break;
-    case Activation::leaky_relu: z = (z.array() >= 0.0f).select(z.array(), 0.01f * z.array()).matrix(); break;
-    case Activation::none: break;
-  }
-}
-
 // dL/dZ from dL/dY and the activated output Y (all four derivatives can be
 // written in terms of Y).
 void activation_grad(Activation a, const Matrix& y, Matrix& d) {
@@ -70,7 +60,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
     Matrix& z = outputs_[i];
     gemm(layers_[i].W, false, *in, false, z);
     z.colwise() += layers_[i].b;
-    activate(layers_[i].act, z);
+    nn::activate(layers_[i].act, z);
     in = &z;
   }
   return outputs_.back();
@@ -81,7 +71,7 @@ void Mlp::predict(const Matrix& x, Matrix& y) const {
   for (const Layer& L : layers_) {
     gemm(L.W, false, h, false, z);
     z.colwise() += L.b;
-    activate(L.act, z);
+    nn::activate(L.act, z);
     std::swap(h, z);
   }
   y = std::move(h);
@@ -117,8 +107,8 @@ void Mlp::soft_update(const Mlp& other, float tau) {
   }
 }
 
-std::vector<exporter::DenseLayer> Mlp::to_dense() const {
-  std::vector<exporter::DenseLayer> out;
+std::vector<nn::DenseLayer> Mlp::to_dense() const {
+  std::vector<nn::DenseLayer> out;
   for (const Layer& L : layers_) out.push_back({L.W, L.b, L.act});
   return out;
 }

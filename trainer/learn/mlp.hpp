@@ -8,14 +8,14 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "export/mlp_onnx.hpp"
+#include "nn/dense_layer.hpp"
 #include "sim/rng.hpp"
 
 namespace agv::learn {
 
 using Matrix = Eigen::MatrixXf;  // column-major
 using Vector = Eigen::VectorXf;
-using exporter::Activation;
+using nn::Activation;
 
 struct Layer {
   Matrix W;  // out x in
@@ -51,7 +51,7 @@ class Mlp {
 
   // theta <- tau * other + (1 - tau) * theta (Polyak averaging of targets).
   void soft_update(const Mlp& other, float tau);
-  std::vector<exporter::DenseLayer> to_dense() const;
+  std::vector<nn::DenseLayer> to_dense() const;
   std::size_t parameter_count() const;
 
  private:

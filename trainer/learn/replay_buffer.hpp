@@ -12,28 +12,14 @@
 
 #include <Eigen/Core>
 
+#include "learn/transition.hpp"
 #include "sim/rng.hpp"
 
 namespace agv::learn {
 
-struct Transition {
-  std::span<const float> s, a;
-  float r = 0.0f;
-  std::span<const float> s_next;
-  bool terminal = false;  // collision or edge: no bootstrap
-};
-
 struct Batch {
   Eigen::MatrixXf s, a, s_next;  // features x batch
   Eigen::RowVectorXf r, not_terminal;
-};
-
-// Where collectors put transitions: the replay buffer, or a remote
-// worker's outbox to the trainer.
-class TransitionSink {
- public:
-  virtual ~TransitionSink() = default;
-  virtual void insert(const Transition& t) = 0;
 };
 
 class ReplayBuffer : public TransitionSink {
@@ -41,7 +27,7 @@ class ReplayBuffer : public TransitionSink {
   ReplayBuffer(std::size_t capacity, int state_size, int action_size);
 
   void insert(const Transition& t) override;
-  // Rows laid out as (s, a, r, s', not_terminal), as experience batches carry them.
+  // Rows in TransitionLayout, as experience batches carry them.
   void insert_rows(std::span<const float> rows);
   // Uniform over what is stored; `rng` is the learner's, so a seeded run
   // samples the same indices.
@@ -50,7 +36,7 @@ class ReplayBuffer : public TransitionSink {
   std::size_t size() const;
   std::size_t capacity() const { return capacity_; }
   std::uint64_t inserted() const;  // ever, including overwritten
-  std::size_t bytes_per_transition() const { return stride_ * sizeof(float); }
+  std::size_t bytes_per_transition() const { return layout_.stride() * sizeof(float); }
 
   // Raw access for checkpoints (under the caller's quiescence).
   const std::vector<float>& storage() const { return data_; }
@@ -58,8 +44,7 @@ class ReplayBuffer : public TransitionSink {
 
  private:
   std::size_t capacity_;
-  int S_, A_;
-  std::size_t stride_;
+  TransitionLayout layout_;
   std::vector<float> data_;
   std::uint64_t inserted_ = 0;
   mutable std::mutex mu_;

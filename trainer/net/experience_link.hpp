@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "agv/dds/topics.hpp"
-#include "learn/replay_buffer.hpp"
+#include "learn/transition.hpp"
 
 namespace agv::net {
 
@@ -24,16 +24,18 @@ class ExperiencePublisher : public learn::TransitionSink {
 
  private:
   ExperiencePublisher() = default;
-  dds::Entity participant_, topic_, writer_;
+  dds::Entity participant_;
+  dds::Endpoint writer_;
   std::string worker_id_;
-  int S_ = 0, A_ = 0, batch_ = 0;
+  learn::TransitionLayout layout_;
+  int batch_ = 0;
   std::vector<float> rows_;
   std::uint64_t sequence_ = 0, published_ = 0, model_version_ = 0;
 };
 
 class ExperienceSubscriber {
  public:
-  // `on_rows` gets rows of (s, a, r, s', not_terminal) on the subscriber's thread.
+  // `on_rows` gets rows in learn::TransitionLayout on the subscriber's thread.
   using Handler = std::function<void(std::span<const float> rows, std::uint32_t count)>;
   static Result<std::unique_ptr<ExperienceSubscriber>> start(dds_domainid_t domain, int state_size, int action_size, Handler on_rows);
   ~ExperienceSubscriber();
@@ -43,9 +45,11 @@ class ExperienceSubscriber {
  private:
   ExperienceSubscriber() = default;
   void loop();
-  dds::Entity participant_, topic_, reader_;
+  void handle(const agv_msg_ExperienceBatch& batch);
+  dds::Entity participant_;
+  dds::Endpoint reader_;
   dds::ReaderWaitset waitset_;
-  int S_ = 0, A_ = 0;
+  learn::TransitionLayout layout_;
   Handler on_rows_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> received_{0}, refused_{0};

@@ -7,6 +7,14 @@
 
 namespace agv::sim {
 
+StateSpec state_spec_for(const EnvConfig& cfg) {
+  StateSpec spec;
+  spec.laser = cfg.laser;
+  spec.zones = cfg.zones;
+  spec.speed_max = cfg.speed;
+  return spec;
+}
+
 const char* to_string(Outcome o) {
   switch (o) {
     case Outcome::running: return "running";

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "agv/global_path.hpp"
+#include "agv/state_spec.hpp"
 #include "agv/zone_class.hpp"
 #include "agv/zones.hpp"
 #include "sim/footprint.hpp"
@@ -33,6 +34,11 @@ struct EnvConfig {
   double timeout_factor = 3.0; // max steps = factor * goal_distance / (v dt)
   double other_agv_lookahead = 1.0;  // pure pursuit for the other AGVs [m]
 };
+
+// The state spec that matches a simulator configuration (same laser, zones
+// and speed), with the default reference tentacles: what a policy trained or
+// judged in this simulator is built for.
+StateSpec state_spec_for(const EnvConfig& cfg);
 
 enum class Outcome { running, success, collision, edge, timeout };
 const char* to_string(Outcome o);

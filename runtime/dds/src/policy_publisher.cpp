@@ -13,18 +13,12 @@ Result<PolicyPublisher> PolicyPublisher::create(dds_domainid_t domain) {
   auto part = make_participant(domain);
   if (!part.ok()) return part.status();
   p.participant_ = std::move(part).value();
-  auto topic = make_topic(p.participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state);
-  if (!topic.ok()) return topic.status();
-  p.topic_ = std::move(topic).value();
-  auto w = make_writer(p.participant_, p.topic_, TopicKind::latest_state);
-  if (!w.ok()) return w.status();
-  p.writer_ = std::move(w).value();
-  auto st = make_topic(p.participant_, &agv_msg_TrainerStatus_desc, kTrainerTopic, TopicKind::latest_state);
-  if (!st.ok()) return st.status();
-  p.status_topic_ = std::move(st).value();
-  auto sw = make_writer(p.participant_, p.status_topic_, TopicKind::latest_state);
-  if (!sw.ok()) return sw.status();
-  p.status_writer_ = std::move(sw).value();
+  auto policy = open_endpoint(p.participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state, Role::writer);
+  if (!policy.ok()) return policy.status();
+  p.policy_ = std::move(policy).value();
+  auto status = open_endpoint(p.participant_, &agv_msg_TrainerStatus_desc, kTrainerTopic, TopicKind::latest_state, Role::writer);
+  if (!status.ok()) return status.status();
+  p.status_ = std::move(status).value();
   return p;
 }
 
@@ -49,7 +43,7 @@ Status PolicyPublisher::publish_raw(const PolicyMessage& msg, int retries) {
   m.onnx._release = false;
   dds_return_t rc = DDS_RETCODE_OK;
   for (int attempt = 0; attempt <= retries; ++attempt) {
-    rc = dds_write(writer_.get(), &m);
+    rc = dds_write(policy_.entity.get(), &m);
     if (rc != DDS_RETCODE_TIMEOUT) break;
   }
   return dds_status(rc, "write policy update");
@@ -63,14 +57,14 @@ Status PolicyPublisher::publish_status(const std::string& trainer_id, std::uint6
   s.env_steps = env_steps;
   s.model_version = model_version;
   s.eval_success = eval_success;
-  return dds_status(dds_write(status_writer_.get(), &s), "write trainer status");
+  return dds_status(dds_write(status_.entity.get(), &s), "write trainer status");
 }
 
 bool PolicyPublisher::wait_for_readers(int count, double timeout_s) const {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {
     dds_publication_matched_status_t st;
-    if (dds_get_publication_matched_status(writer_.get(), &st) == DDS_RETCODE_OK && static_cast<int>(st.current_count) >= count)
+    if (dds_get_publication_matched_status(policy_.entity.get(), &st) == DDS_RETCODE_OK && static_cast<int>(st.current_count) >= count)
       return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

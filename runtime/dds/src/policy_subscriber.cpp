@@ -28,19 +28,13 @@ Result<std::unique_ptr<PolicySubscriber>> PolicySubscriber::start(const Subscrib
   auto p = make_participant(cfg.domain);
   if (!p.ok()) return p.status();
   s->participant_ = std::move(p).value();
-  auto topic = make_topic(s->participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state);
-  if (!topic.ok()) return topic.status();
-  s->policy_topic_ = std::move(topic).value();
-  auto reader = make_reader(s->participant_, s->policy_topic_, TopicKind::latest_state);
-  if (!reader.ok()) return reader.status();
-  s->reader_ = std::move(reader).value();
-  auto st = make_topic(s->participant_, &agv_msg_VehicleStatus_desc, kVehicleTopic, TopicKind::latest_state);
-  if (!st.ok()) return st.status();
-  s->status_topic_ = std::move(st).value();
-  auto sw = make_writer(s->participant_, s->status_topic_, TopicKind::latest_state);
-  if (!sw.ok()) return sw.status();
-  s->status_writer_ = std::move(sw).value();
-  auto ws = ReaderWaitset::create(s->participant_, s->reader_);
+  auto policy = open_endpoint(s->participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state, Role::reader);
+  if (!policy.ok()) return policy.status();
+  s->policy_ = std::move(policy).value();
+  auto status = open_endpoint(s->participant_, &agv_msg_VehicleStatus_desc, kVehicleTopic, TopicKind::latest_state, Role::writer);
+  if (!status.ok()) return status.status();
+  s->status_ = std::move(status).value();
+  auto ws = ReaderWaitset::create(s->participant_, s->policy_.entity);
   if (!ws.ok()) return ws.status();
   s->waitset_ = std::move(ws).value();
   s->publish_status(nullptr);
@@ -58,12 +52,7 @@ void PolicySubscriber::loop() {
   while (!stop_.load()) {
     waitset_.wait(DDS_MSECS(500));
     if (stop_.load()) break;
-    void* samples[4] = {nullptr, nullptr, nullptr, nullptr};
-    dds_sample_info_t infos[4];
-    const int n = dds_take(reader_.get(), samples, infos, 4, 4);
-    for (int i = 0; i < n; ++i)
-      if (infos[i].valid_data) handle(*static_cast<const agv_msg_PolicyUpdate*>(samples[i]));
-    if (n > 0) dds_return_loan(reader_.get(), samples, n);
+    take_each<agv_msg_PolicyUpdate, 4>(policy_.entity, [this](const agv_msg_PolicyUpdate& m) { handle(m); });
     slot_.reclaim();
   }
 }
@@ -109,7 +98,7 @@ void PolicySubscriber::publish_status(const PolicyEvent* last_rejection) {
   s.rejected = rejected_.load();
   copy_string(s.last_rejection_reason, sizeof s.last_rejection_reason, last_reason_);
   copy_string(s.last_rejection_detail, sizeof s.last_rejection_detail, last_detail_);
-  dds_write(status_writer_.get(), &s);
+  dds_write(status_.entity.get(), &s);
 }
 
 }  // namespace agv::dds

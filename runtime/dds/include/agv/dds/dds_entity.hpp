@@ -35,6 +35,12 @@ class Entity {
   dds_entity_t h_ = 0;
 };
 
+// A topic with the one reader or writer a link opens on it (topics.hpp
+// opens them).
+struct Endpoint {
+  Entity topic, entity;
+};
+
 class Qos {
  public:
   Qos() : q_(dds_create_qos()) {}

@@ -26,7 +26,8 @@ class PolicyPublisher {
 
  private:
   PolicyPublisher() = default;
-  Entity participant_, topic_, writer_, status_topic_, status_writer_;
+  Entity participant_;
+  Endpoint policy_, status_;  // writers: agv/policy, agv/trainer
 };
 
 }  // namespace agv::dds

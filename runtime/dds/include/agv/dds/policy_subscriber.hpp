@@ -50,7 +50,8 @@ class PolicySubscriber {
   SubscriberConfig cfg_;
   ModelSlot& slot_;
   std::function<void(const PolicyEvent&)> on_event_;
-  Entity participant_, policy_topic_, reader_, status_topic_, status_writer_;
+  Entity participant_;
+  Endpoint policy_, status_;  // reader of agv/policy, writer of agv/vehicle
   ReaderWaitset waitset_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> accepted_{0}, rejected_{0};

@@ -48,4 +48,29 @@ inline Result<Entity> make_writer(const Entity& participant, const Entity& topic
   return make_entity(dds_create_writer(participant.get(), topic.get(), q.get(), nullptr), "create writer");
 }
 
+enum class Role { reader, writer };
+
+inline Result<Endpoint> open_endpoint(const Entity& participant, const dds_topic_descriptor_t* desc, const char* name, TopicKind kind,
+                                      Role role) {
+  auto topic = make_topic(participant, desc, name, kind);
+  if (!topic.ok()) return topic.status();
+  auto e = role == Role::reader ? make_reader(participant, *topic, kind) : make_writer(participant, *topic, kind);
+  if (!e.ok()) return e.status();
+  return Endpoint{std::move(topic).value(), std::move(e).value()};
+}
+
+// Takes up to N samples from `reader` and hands each valid one to
+// `on_sample(const T&)`; the loan goes back before returning. Returns how
+// many samples were taken (valid or not).
+template <typename T, int N = 8, typename F>
+int take_each(const Entity& reader, F&& on_sample) {
+  void* samples[N] = {};
+  dds_sample_info_t infos[N];
+  const int n = dds_take(reader.get(), samples, infos, N, N);
+  for (int i = 0; i < n; ++i)
+    if (infos[i].valid_data) on_sample(*static_cast<const T*>(samples[i]));
+  if (n > 0) dds_return_loan(reader.get(), samples, n);
+  return n;
+}
+
 }  // namespace agv::dds

@@ -1,4 +1,4 @@
-#include "learn/trainer.hpp"
+#include "service/training_service.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,11 @@
 #include "agv/model_contract.hpp"
 #include "agv/planner.hpp"
 
-namespace agv::learn {
+namespace agv::service {
 namespace {
+
+using learn::load_train_config;
+using learn::TrainConfig;
 
 namespace fs = std::filesystem;
 
@@ -134,4 +137,4 @@ TEST(TrainConfig, RefusesBadFiles) {
 }
 
 }  // namespace
-}  // namespace agv::learn
+}  // namespace agv::service

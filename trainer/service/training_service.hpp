@@ -1,18 +1,18 @@
 #pragma once
 // The training service: worker threads step simulated AGVs with the latest
-// actor plus noise and fill the replay buffer; one learner thread runs
-// DDPG/TD3 updates; a samples-per-insert rate limiter (as in Reverb) fixes the
-// ratio of updates to environment steps, so the learning result does not
-// depend on thread timing. Every `export_every` updates the actor is exported
-// to ONNX, evaluated through the runtime's Planner, and handed to `on_export`
-// (the DDS publisher hooks in there).
+// actor plus noise and fill the replay buffer; the learner thread runs
+// DDPG/TD3 updates, paced by the rate limiter (samples per insert), so the
+// result does not depend on thread timing. Every `export_every` updates the
+// actor is exported and evaluated (model_export.hpp) and handed to
+// `on_export` (the DDS publisher hooks in there); the run log records it all.
 #include <atomic>
 #include <functional>
 #include <string>
 
 #include "learn/train_config.hpp"
+#include "service/model_export.hpp"
 
-namespace agv::learn {
+namespace agv::service {
 
 struct TrainOptions {
   std::string out_dir;
@@ -26,12 +26,6 @@ struct TrainOptions {
   long version_base = 0;     // exported model versions are version_base + 1, + 2, ... (vehicles refuse downgrades)
 };
 
-struct ExportedModel {
-  std::string path;
-  long version = 0, updates = 0;
-  double eval_success = 0.0;
-};
-
 struct TrainSummary {
   long updates = 0, env_steps = 0, episodes = 0;
   double seconds = 0.0;
@@ -42,7 +36,7 @@ struct TrainSummary {
 // checkpoints and exports.
 extern std::atomic<bool> g_stop_requested;
 
-Result<TrainSummary> train(const TrainConfig& cfg, const TrainOptions& opts,
+Result<TrainSummary> train(const learn::TrainConfig& cfg, const TrainOptions& opts,
                            const std::function<void(const ExportedModel&)>& on_export = {});
 
-}  // namespace agv::learn
+}  // namespace agv::service

@@ -1,5 +1,6 @@
-#include "alloc_counter.hpp"
+#include "agv/testing/alloc_counter.hpp"
 
+#include <atomic>
 #include <cstdlib>
 #include <new>
 
@@ -7,9 +8,9 @@ namespace {
 std::atomic<std::size_t> g_allocations{0};
 }
 
-namespace agv::test {
-std::size_t allocations() { return g_allocations.load(); }
-}  // namespace agv::test
+namespace agv::testing {
+std::size_t allocations() { return g_allocations.load(std::memory_order_relaxed); }
+}  // namespace agv::testing
 
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);

@@ -1,0 +1,39 @@
+#include "service/model_export.hpp"
+
+#include <cstdio>
+
+#include "agv/onnx_model.hpp"
+#include "eval/evaluation.hpp"
+#include "export/actor_export.hpp"
+#include "files/atomic_file.hpp"
+
+namespace agv::service {
+
+Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const learn::Mlp& actor, long version, long updates,
+                                          std::uint64_t env_steps) {
+  exporter::ActorExport a;
+  a.layers = actor.to_dense();
+  a.spec = cfg.spec;
+  a.action = cfg.action;
+  a.model_version = version;
+  a.training_step = updates;
+  a.extra_metadata = cfg.metadata;
+  a.extra_metadata["agv.env_steps"] = std::to_string(env_steps);
+  auto bytes = exporter::export_actor(a);
+  if (!bytes.ok()) return Status{bytes.status().code(), "export of version " + std::to_string(version) + ": " + bytes.status().message()};
+  char name[64];
+  std::snprintf(name, sizeof name, "/models/actor_v%06ld.onnx", version);
+  ExportedModel e{cfg.out_dir + name, version, updates, 0.0, std::move(bytes).value()};
+  for (const std::string& path : {e.path, cfg.out_dir + "/actor.onnx"})
+    if (Status s = files::write_file_atomic(path, e.onnx); !s.ok()) return s;
+  if (cfg.eval_episodes > 0) {
+    auto model = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(e.onnx.data()), e.onnx.size()});
+    if (!model.ok()) return Status{model.status().code(), e.path + " does not load: " + model.status().message()};
+    auto summary = eval::evaluate_model(*model, eval::evaluation_scenarios(cfg.validation, cfg.eval_episodes, 0), false);
+    if (!summary.ok()) return Status{summary.status().code(), "validation of " + e.path + ": " + summary.status().message()};
+    e.eval_success = summary->success_rate;
+  }
+  return e;
+}
+
+}  // namespace agv::service

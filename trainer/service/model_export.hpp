@@ -1,0 +1,40 @@
+#pragma once
+// The export-and-evaluate step of a run: the learner's actor as the ONNX file
+// vehicles load (contract metadata, golden pair), written whole to
+// models/actor_vNNNNNN.onnx and actor.onnx, then loaded back through the
+// runtime and judged on held-out validation scenarios by the runtime's own
+// Planner, exactly as a vehicle would run it.
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "agv/action.hpp"
+#include "agv/state_spec.hpp"
+#include "agv/status.hpp"
+#include "learn/mlp.hpp"
+#include "sim/random_scenario.hpp"
+
+namespace agv::service {
+
+struct ExportedModel {
+  std::string path;
+  long version = 0, updates = 0;
+  double eval_success = 0.0;
+  std::string onnx;  // the file's bytes
+};
+
+struct ModelExportConfig {
+  std::string out_dir;
+  StateSpec spec;
+  ActionDecodeConfig action;
+  sim::RandomScenarioConfig validation;  // scenarios of the training distribution, seeds training never draws
+  int eval_episodes = 50;                // 0: no evaluation
+  std::map<std::string, std::string> metadata;  // algorithm, seed, ...
+};
+
+// Version `version` of `actor` after `updates` learner updates and
+// `env_steps` environment steps.
+Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const learn::Mlp& actor, long version, long updates,
+                                          std::uint64_t env_steps);
+
+}  // namespace agv::service
