@@ -9,8 +9,19 @@ add_library(agv_runtime
   src/state_spec.cpp
   src/state_builder.cpp
   src/action.cpp
+  src/model_error.cpp
   src/onnx_model.cpp
   src/onnx_session.cpp
+  src/onnx_engine/graph_builder.cpp
+  src/onnx_engine/ops/activation.cpp
+  src/onnx_engine/ops/gemm.cpp
+  src/onnx_engine/ops/matmul.cpp
+  src/onnx_engine/ops/add.cpp
+  src/onnx_engine/ops/clip.cpp
+  src/onnx_engine/ops/constant.cpp
+  src/onnx_engine/ops/flatten.cpp
+  src/onnx_engine/ops/concat.cpp
+  src/onnx_engine/ops/transpose.cpp
   src/tensor_file.cpp
   src/model_contract.cpp
   src/safety_shield.cpp
@@ -20,6 +31,7 @@ add_library(agv::runtime ALIAS agv_runtime)
 target_include_directories(agv_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+target_include_directories(agv_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(agv_runtime PUBLIC Eigen3::Eigen PRIVATE onnx_proto protobuf::libprotobuf)
 # Lets tests forbid Eigen heap allocation around real-time calls
 # (Eigen::internal::set_is_malloc_allowed); the check costs nothing otherwise.

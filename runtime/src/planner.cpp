@@ -12,13 +12,13 @@ double micros(Clock::time_point a, Clock::time_point b) { return std::chrono::du
 
 }  // namespace
 
-Result<Planner> Planner::create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg) {
+Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg) {
   if (!model) return Status{StatusCode::invalid_argument, "planner: no model"};
-  if (Status s = cfg.spec.validate(); !s.ok()) return s;
-  if (Status s = cfg.action.validate(); !s.ok()) return s;
-  if (Status s = check_model_contract(*model, cfg.spec, cfg.action); !s.ok()) return s;
+  AGV_RETURN_IF_ERROR(cfg.spec.validate());
+  AGV_RETURN_IF_ERROR(cfg.action.validate());
+  if (Status s = check_model_contract(*model, cfg.spec, cfg.action); !s.ok()) return ModelError(s, ModelFault::contract_mismatch);
   if (cfg.require_golden_self_test)
-    if (Status s = run_golden_self_test(model); !s.ok()) return s;
+    if (Status s = run_golden_self_test(model); !s.ok()) return ModelError(s, ModelFault::self_test_failed);
   return Planner(std::move(model), cfg);
 }
 

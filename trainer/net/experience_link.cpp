@@ -8,9 +8,7 @@ namespace agv::net {
 Result<std::unique_ptr<ExperiencePublisher>> ExperiencePublisher::create(dds_domainid_t domain, std::string worker_id, int S, int A,
                                                                          int batch) {
   std::unique_ptr<ExperiencePublisher> p(new ExperiencePublisher());
-  auto part = dds::make_participant(domain);
-  if (!part.ok()) return part.status();
-  p->participant_ = std::move(part).value();
+  AGV_ASSIGN_OR_RETURN(p->participant_, dds::make_participant(domain));
   auto w = dds::open_endpoint(p->participant_, &agv_msg_ExperienceBatch_desc, dds::kExperienceTopic, dds::TopicKind::stream,
                               dds::Role::writer);
   if (!w.ok()) return w.status();
@@ -50,16 +48,12 @@ Result<std::unique_ptr<ExperienceSubscriber>> ExperienceSubscriber::start(dds_do
   std::unique_ptr<ExperienceSubscriber> s(new ExperienceSubscriber());
   s->layout_ = {S, A};
   s->on_rows_ = std::move(on_rows);
-  auto part = dds::make_participant(domain);
-  if (!part.ok()) return part.status();
-  s->participant_ = std::move(part).value();
+  AGV_ASSIGN_OR_RETURN(s->participant_, dds::make_participant(domain));
   auto r = dds::open_endpoint(s->participant_, &agv_msg_ExperienceBatch_desc, dds::kExperienceTopic, dds::TopicKind::stream,
                               dds::Role::reader);
   if (!r.ok()) return r.status();
   s->reader_ = std::move(r).value();
-  auto ws = dds::ReaderWaitset::create(s->participant_, s->reader_.entity);
-  if (!ws.ok()) return ws.status();
-  s->waitset_ = std::move(ws).value();
+  AGV_ASSIGN_OR_RETURN(s->waitset_, dds::ReaderWaitset::create(s->participant_, s->reader_.entity));
   s->thread_ = std::thread([p = s.get()] { p->loop(); });
   return s;
 }

@@ -24,9 +24,7 @@ Result<RunLog> RunLog::open(const std::string& dir, bool resume, bool progress) 
     log.metrics_csv_ << "wall_s,env_steps,episodes,updates,updates_per_s,sigma,reward_100,success_100,critic_loss,actor_q,eval_success\n";
   const bool fresh_episodes = !resume || !fs::exists(episodes);
   if (!fresh_episodes) {  // keep Fig. 3 whole across a resume
-    auto rewards = viz::read_episode_rewards(episodes);
-    if (!rewards.ok()) return rewards.status();
-    log.rewards_ = std::move(rewards).value();
+    AGV_ASSIGN_OR_RETURN(log.rewards_, viz::read_episode_rewards(episodes));
   }
   log.episodes_csv_.open(episodes, fresh_episodes ? std::ios::trunc : std::ios::app);
   if (!log.episodes_csv_) return Status{StatusCode::io_error, "cannot write '" + episodes + "'"};

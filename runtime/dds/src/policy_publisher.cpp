@@ -10,15 +10,11 @@ namespace agv::dds {
 
 Result<PolicyPublisher> PolicyPublisher::create(dds_domainid_t domain) {
   PolicyPublisher p;
-  auto part = make_participant(domain);
-  if (!part.ok()) return part.status();
-  p.participant_ = std::move(part).value();
-  auto policy = open_endpoint(p.participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state, Role::writer);
-  if (!policy.ok()) return policy.status();
-  p.policy_ = std::move(policy).value();
-  auto status = open_endpoint(p.participant_, &agv_msg_TrainerStatus_desc, kTrainerTopic, TopicKind::latest_state, Role::writer);
-  if (!status.ok()) return status.status();
-  p.status_ = std::move(status).value();
+  AGV_ASSIGN_OR_RETURN(p.participant_, make_participant(domain));
+  AGV_ASSIGN_OR_RETURN(p.policy_,
+                       open_endpoint(p.participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state, Role::writer));
+  AGV_ASSIGN_OR_RETURN(p.status_,
+                       open_endpoint(p.participant_, &agv_msg_TrainerStatus_desc, kTrainerTopic, TopicKind::latest_state, Role::writer));
   return p;
 }
 

@@ -25,18 +25,12 @@ PolicySubscriber::PolicySubscriber(const SubscriberConfig& cfg, ModelSlot& slot,
 Result<std::unique_ptr<PolicySubscriber>> PolicySubscriber::start(const SubscriberConfig& cfg, ModelSlot& slot,
                                                                   std::function<void(const PolicyEvent&)> on_event) {
   std::unique_ptr<PolicySubscriber> s(new PolicySubscriber(cfg, slot, std::move(on_event)));
-  auto p = make_participant(cfg.domain);
-  if (!p.ok()) return p.status();
-  s->participant_ = std::move(p).value();
-  auto policy = open_endpoint(s->participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state, Role::reader);
-  if (!policy.ok()) return policy.status();
-  s->policy_ = std::move(policy).value();
-  auto status = open_endpoint(s->participant_, &agv_msg_VehicleStatus_desc, kVehicleTopic, TopicKind::latest_state, Role::writer);
-  if (!status.ok()) return status.status();
-  s->status_ = std::move(status).value();
-  auto ws = ReaderWaitset::create(s->participant_, s->policy_.entity);
-  if (!ws.ok()) return ws.status();
-  s->waitset_ = std::move(ws).value();
+  AGV_ASSIGN_OR_RETURN(s->participant_, make_participant(cfg.domain));
+  AGV_ASSIGN_OR_RETURN(s->policy_,
+                       open_endpoint(s->participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state, Role::reader));
+  AGV_ASSIGN_OR_RETURN(s->status_,
+                       open_endpoint(s->participant_, &agv_msg_VehicleStatus_desc, kVehicleTopic, TopicKind::latest_state, Role::writer));
+  AGV_ASSIGN_OR_RETURN(s->waitset_, ReaderWaitset::create(s->participant_, s->policy_.entity));
   s->publish_status(nullptr);
   s->thread_ = std::thread([p = s.get()] { p->loop(); });
   return s;

@@ -19,6 +19,20 @@ const char* to_string(RejectReason r) {
   return "unknown";
 }
 
+namespace {
+
+RejectReason reason_for(ModelFault f) {
+  switch (f) {
+    case ModelFault::invalid_model: return RejectReason::invalid_model;
+    case ModelFault::non_finite_weights: return RejectReason::non_finite_weights;
+    case ModelFault::contract_mismatch: return RejectReason::spec_mismatch;
+    case ModelFault::self_test_failed: return RejectReason::self_test_failed;
+  }
+  return RejectReason::invalid_model;
+}
+
+}  // namespace
+
 VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_version, const VerifierConfig& cfg) {
   const PolicyHeader& h = msg.header;
   if (msg.onnx.size() > cfg.max_model_bytes)
@@ -38,15 +52,13 @@ VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_versi
   LoadOptions opts;
   opts.max_model_bytes = cfg.max_model_bytes;
   auto model = CompiledModel::load_bytes(msg.onnx, opts);
-  if (!model.ok()) {
-    const bool nan = model.status().message().find("non-finite") != std::string::npos;
-    return Rejection{nan ? RejectReason::non_finite_weights : RejectReason::invalid_model, model.status().message()};
-  }
-  if (Status s = check_model_contract(**model, cfg.planner.spec, cfg.planner.action); !s.ok())
-    return Rejection{RejectReason::spec_mismatch, s.message()};
-  if (Status s = run_golden_self_test(*model); !s.ok()) return Rejection{RejectReason::self_test_failed, s.message()};
-  auto planner = Planner::create(*model, cfg.planner);
-  if (!planner.ok()) return Rejection{RejectReason::invalid_model, planner.status().message()};
+  if (!model.ok()) return Rejection{reason_for(model.error().fault), model.error().message()};
+  // The contract and the golden self-test, once, inside the Planner; a
+  // pushed model always takes the self-test, whatever the local config says.
+  PlannerConfig checked = cfg.planner;
+  checked.require_golden_self_test = true;
+  auto planner = Planner::create(*model, checked);
+  if (!planner.ok()) return Rejection{reason_for(planner.error().fault), planner.error().message()};
   return std::make_unique<SlotEntry>(SlotEntry{h.version, *model, std::move(planner).value(), 0});
 }
 

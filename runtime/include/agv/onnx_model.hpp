@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "agv/model_error.hpp"
 #include "agv/status.hpp"
 
 namespace agv {
@@ -39,14 +40,18 @@ struct LoadOptions {
   std::int64_t symbolic_dim = 1;                   // value bound to named dims such as a batch "N"
 };
 
+class CompiledModel;
+// A loaded model, or why it was refused (ModelFault::invalid_model or
+// non_finite_weights).
+using ModelResult = Result<std::shared_ptr<const CompiledModel>, ModelError>;
+
 class CompiledModel {
  public:
   static constexpr int kMinIrVersion = 3, kMaxIrVersion = 8;
   static constexpr int kMinOpset = 6, kMaxOpset = 17;
 
-  static Result<std::shared_ptr<const CompiledModel>> load_file(const std::string& path, const LoadOptions& opts = {});
-  static Result<std::shared_ptr<const CompiledModel>> load_bytes(std::span<const std::uint8_t> bytes,
-                                                                 const LoadOptions& opts = {});
+  static ModelResult load_file(const std::string& path, const LoadOptions& opts = {});
+  static ModelResult load_bytes(std::span<const std::uint8_t> bytes, const LoadOptions& opts = {});
   ~CompiledModel();
 
   const std::vector<TensorInfo>& inputs() const;

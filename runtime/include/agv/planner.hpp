@@ -42,9 +42,10 @@ struct Decision {
 
 class Planner {
  public:
-  // Refuses (mismatch / invalid_argument) a model whose contract metadata or
-  // sizes differ from `cfg`, or whose golden self-test fails.
-  static Result<Planner> create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg = {});
+  // Refuses a model whose contract metadata or sizes differ from `cfg`
+  // (ModelFault::contract_mismatch; status mismatch or invalid_argument), or
+  // whose golden self-test fails (self_test_failed). Each check runs once.
+  static Result<Planner, ModelError> create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg = {});
 
   const PlannerConfig& config() const { return cfg_; }
   const CompiledModel& model() const { return session_.model(); }
