@@ -22,7 +22,6 @@ add_library(agv_runtime
   src/onnx_engine/ops/flatten.cpp
   src/onnx_engine/ops/concat.cpp
   src/onnx_engine/ops/transpose.cpp
-  src/tensor_file.cpp
   src/model_contract.cpp
   src/safety_shield.cpp
   src/planner.cpp

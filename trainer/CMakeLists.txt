@@ -39,7 +39,23 @@ endfunction()
 
 # Bottom: a dense network as a value; files written whole.
 agv_folder(agv_nn nn PUBLIC Eigen3::Eigen)
-agv_folder(agv_files files SOURCES files/atomic_file.cpp PUBLIC agv_runtime)
+agv_folder(agv_files files SOURCES files/atomic_file.cpp files/data_dir.cpp PUBLIC agv_runtime)
+
+# The shipped files, where files::data_dir() finds them: <prefix>/share/agv-tentacle,
+# linked into the build tree so that build/bin/agv finds them as an installed one does.
+set(AGV_DATA_LAYOUT "models=${PROJECT_SOURCE_DIR}/models" "scenarios=${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
+                    "configs=${CMAKE_CURRENT_SOURCE_DIR}/configs")
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/agv-tentacle)
+foreach(entry ${AGV_DATA_LAYOUT})
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 name)
+  list(GET pair 1 source)
+  file(CREATE_LINK ${source} ${PROJECT_BINARY_DIR}/share/agv-tentacle/${name} SYMBOLIC)
+  install(DIRECTORY ${source}/ DESTINATION share/agv-tentacle/${name})
+endforeach()
+
+# Strict YAML configuration reading (known keys, no duplicates, bounds).
+agv_folder(agv_config config SOURCES config/yaml_section.cpp PUBLIC yaml-cpp)
 
 # The workshop simulator.
 agv_folder(agv_sim sim
@@ -58,12 +74,13 @@ agv_folder(agv_policies policies
 # Episodes, metrics, suites: judging any policy, the runtime's Planner included.
 agv_folder(agv_eval eval
   SOURCES eval/episode.cpp eval/evaluation.cpp eval/suites.cpp
-  PUBLIC agv_sim agv_policies agv_runtime)
-target_compile_definitions(agv_eval PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+  PUBLIC agv_sim agv_policies agv_runtime
+  PRIVATE agv_files)
 
-# Writing ONNX models (the trainer's export; also used by tests and benchmarks).
+# Writing ONNX models (the trainer's export; also used by tests and benchmarks),
+# and reading ONNX tensor files (agv onnx run, conformance tests).
 agv_folder(agv_export export
-  SOURCES export/mlp_onnx.cpp export/actor_export.cpp
+  SOURCES export/mlp_onnx.cpp export/actor_export.cpp export/tensor_file.cpp
   PUBLIC agv_nn agv_runtime
   PRIVATE onnx_proto protobuf::libprotobuf)
 
@@ -78,7 +95,7 @@ agv_folder(agv_learn learn
   SOURCES learn/mlp.cpp learn/replay_buffer.cpp learn/ddpg.cpp learn/train_config.cpp learn/collector.cpp
           learn/checkpoint.cpp
   PUBLIC agv_nn agv_sim agv_runtime
-  PRIVATE agv_files yaml-cpp Threads::Threads ${OPENBLAS_LIBRARY})
+  PRIVATE agv_config agv_files yaml-cpp Threads::Threads ${OPENBLAS_LIBRARY})
 
 # Experience over DDS from remote workers.
 agv_folder(agv_net net
@@ -95,8 +112,7 @@ agv_folder(agv_service service
 agv_folder(agv_bench bench
   SOURCES bench/sim_bench.cpp bench/runtime_bench.cpp bench/learner_bench.cpp
   PUBLIC benchmark::benchmark
-  PRIVATE agv_eval agv_export agv_learn agv_alloc_counter)
-target_compile_definitions(agv_bench PRIVATE AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  PRIVATE agv_eval agv_export agv_files agv_learn agv_alloc_counter)
 
 # The front door.
 add_executable(agv
@@ -115,8 +131,8 @@ add_executable(agv
 file(MAKE_DIRECTORY ${AGV_INCLUDE_ROOTS}/cli)
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/cli ${AGV_INCLUDE_ROOTS}/cli/cli SYMBOLIC)
 target_include_directories(agv PRIVATE ${AGV_INCLUDE_ROOTS}/cli)
-target_compile_definitions(agv PRIVATE AGV_DEFAULT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
-                                       AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(agv PRIVATE agv_service agv_bench agv_alloc_counter agv_net agv_eval agv_viz agv_export agv_sim agv_runtime_dds agv_runtime
                                   CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(agv PRIVATE agv_files)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)
+install(TARGETS agv RUNTIME DESTINATION bin)

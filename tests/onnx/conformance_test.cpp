@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "agv/onnx_model.hpp"
-#include "agv/tensor_file.hpp"
+#include "export/tensor_file.hpp"
 
 namespace agv {
 namespace {

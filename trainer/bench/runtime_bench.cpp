@@ -8,6 +8,7 @@
 
 #include "agv/planner.hpp"
 #include "bench/benchmarks.hpp"
+#include "files/data_dir.hpp"
 #include "bench/latency.hpp"
 #include "eval/episode.hpp"
 #include "export/actor_export.hpp"
@@ -70,7 +71,7 @@ void BM_EigenBaseline(benchmark::State& state, std::vector<int> sizes) {
 void BM_Decide(benchmark::State& state) {
   const PlannerConfig cfg;
   std::shared_ptr<const CompiledModel> model;
-  const std::string shipped = std::string(AGV_SOURCE_DIR) + "/models/agv_actor.onnx";
+  const std::string shipped = files::data_path("models/agv_actor.onnx");
   if (std::filesystem::exists(shipped)) {
     auto m = CompiledModel::load_file(shipped);
     if (m.ok()) model = *m;
@@ -87,7 +88,7 @@ void BM_Decide(benchmark::State& state) {
     state.SkipWithError(planner.status().to_string().c_str());
     return;
   }
-  auto sc = sim::load_scenario(std::string(AGV_SOURCE_DIR) + "/trainer/scenarios/paper-straight.yaml");
+  auto sc = sim::load_scenario(files::data_path("scenarios/paper-straight.yaml"));
   auto env = sim::Environment::create(*sc, {});
   env->step(0.0, 0.5);
   std::vector<float> scan(cfg.spec.laser.beams);

@@ -15,7 +15,9 @@
 
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/dds/policy_subscriber.hpp"
+#include "agv/model_contract.hpp"
 #include "cli/commands.hpp"
+#include "files/data_dir.hpp"
 #include "cli/scenario_arg.hpp"
 #include "eval/evaluation.hpp"
 #include "sim/random_scenario.hpp"
@@ -69,12 +71,18 @@ int run_push(const PushArgs& a) {
   if (!bytes.ok()) return fail("push", bytes.status());
   auto model = CompiledModel::load_bytes(dds::as_bytes(*bytes));
   if (!model.ok()) return fail("push", Status{model.status().code(), a.model + ": " + model.status().message()});
+  const auto& meta = (*model)->metadata();
   long version = a.version;
   if (version < 0) {
-    const auto it = (*model)->metadata().find("agv.model_version");
-    if (it == (*model)->metadata().end()) return fail("push", {StatusCode::invalid_argument, "the model has no agv.model_version; pass --version"});
+    const auto it = meta.find(metadata_keys::model_version);
+    if (it == meta.end())
+      return fail("push", {StatusCode::invalid_argument, std::string("the model has no ") + metadata_keys::model_version + "; pass --version"});
     version = std::atol(it->second.c_str());
   }
+  // The header claims the spec the model itself declares; vehicles compare it with theirs.
+  const auto spec_hash = meta.find(metadata_keys::state_spec_hash);
+  if (spec_hash == meta.end())
+    return fail("push", {StatusCode::invalid_argument, a.model + " has no " + std::string(metadata_keys::state_spec_hash) + " (not an agv actor)"});
   auto key = dds::Ed25519Key::load_private_pem(a.key);
   if (!key.ok()) return fail("push", key.status());
   auto pub = dds::PolicyPublisher::create(a.domain);
@@ -82,8 +90,9 @@ int run_push(const PushArgs& a) {
   // Give vehicles a moment to match; late joiners get it anyway (transient-local)
   // for as long as this writer lives, which is why we linger before exiting.
   pub->wait_for_readers(1, a.wait);
-  if (Status s = pub->publish(a.model_id, static_cast<std::uint64_t>(version), dds::as_bytes(*bytes), *key, StateSpec{}); !s.ok())
-    return fail("push", s);
+  auto msg = dds::sign_policy(a.model_id, static_cast<std::uint64_t>(version), dds::as_bytes(*bytes), *key, spec_hash->second);
+  if (!msg.ok()) return fail("push", msg.status());
+  if (Status s = pub->publish_raw(*msg); !s.ok()) return fail("push", s);
   std::this_thread::sleep_for(std::chrono::duration<double>(a.wait));
   std::printf("published %s version %ld (%zu bytes) on domain %d, signed by key %s\n", a.model_id.c_str(), version, bytes->size(),
               a.domain, key->key_id().c_str());
@@ -93,7 +102,7 @@ int run_push(const PushArgs& a) {
 // --- vehicle ------------------------------------------------------------------
 
 struct VehicleArgs {
-  std::string scenario = "random", model = std::string(AGV_SOURCE_DIR) + "/models/agv_actor.onnx", vehicle_id = "vehicle-1";
+  std::string scenario = "random", model = files::data_path("models/agv_actor.onnx"), vehicle_id = "vehicle-1";
   std::vector<std::string> trust;
   int domain = 0;
   double seconds = 30.0;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "files/data_dir.hpp"
 #include "cli/json_out.hpp"
 #include "cli/scenario_arg.hpp"
 #include "eval/evaluation.hpp"
@@ -18,7 +19,7 @@ namespace agv::cli {
 namespace {
 
 struct EvalArgs {
-  std::string model = std::string(AGV_SOURCE_DIR) + "/models/agv_actor.onnx";
+  std::string model = files::data_path("models/agv_actor.onnx");
   std::string scenario, suite, planner = "drl", csv, png;
   int episodes = -1;
   std::uint64_t seed = 1;

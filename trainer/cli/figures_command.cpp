@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli/commands.hpp"
+#include "files/data_dir.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/suites.hpp"
 #include "viz/plot_png.hpp"
@@ -16,7 +17,7 @@ namespace agv::cli {
 namespace {
 
 struct FiguresArgs {
-  std::string out = "out", model = std::string(AGV_SOURCE_DIR) + "/models/agv_actor.onnx", run;
+  std::string out = "out", model = files::data_path("models/agv_actor.onnx"), run;
   int episodes = 100;
   std::uint64_t seed = 1;
 };

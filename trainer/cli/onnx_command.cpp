@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agv/onnx_model.hpp"
-#include "agv/tensor_file.hpp"
+#include "export/tensor_file.hpp"
 #include "cli/commands.hpp"
 
 namespace agv::cli {

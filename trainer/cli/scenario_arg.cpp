@@ -3,13 +3,14 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "files/data_dir.hpp"
 #include "sim/random_scenario.hpp"
 
 namespace agv::cli {
 
 std::string scenario_dir() {
   if (const char* env = std::getenv("AGV_SCENARIO_DIR")) return env;
-  return AGV_DEFAULT_SCENARIO_DIR;
+  return files::data_path("scenarios");
 }
 
 Result<sim::Scenario> resolve_scenario(const std::string& arg, std::uint64_t seed) {

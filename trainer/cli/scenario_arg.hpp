@@ -9,7 +9,7 @@
 
 namespace agv::cli {
 
-// The folder of shipped scenarios (trainer/scenarios, or AGV_SCENARIO_DIR).
+// The folder of shipped scenarios (files::data_path("scenarios"), or AGV_SCENARIO_DIR).
 std::string scenario_dir();
 Result<sim::Scenario> resolve_scenario(const std::string& arg, std::uint64_t seed);
 

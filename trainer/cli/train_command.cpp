@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "files/data_dir.hpp"
 #include "agv/dds/policy_publisher.hpp"
 #include "service/training_service.hpp"
 
@@ -15,7 +16,7 @@ namespace agv::cli {
 namespace {
 
 struct TrainArgs {
-  std::string config = std::string(AGV_SOURCE_DIR) + "/trainer/configs/default.yaml";
+  std::string config = files::data_path("configs/default.yaml");
   std::string out;
   int threads = 2;
   long steps = -1;
@@ -72,7 +73,8 @@ int run_train(const TrainArgs& a) {
     // Optionally push only exports that beat every earlier one on validation.
     if (a.push_improving && e.eval_success <= best_pushed) return;
     best_pushed = std::max(best_pushed, e.eval_success);
-    const Status s = publisher->publish(a.model_id, static_cast<std::uint64_t>(e.version), dds::as_bytes(e.onnx), *key, StateSpec{});
+    auto msg = dds::sign_policy(a.model_id, static_cast<std::uint64_t>(e.version), dds::as_bytes(e.onnx), *key, e.state_spec_hash);
+    const Status s = msg.ok() ? publisher->publish_raw(*msg) : msg.status();
     if (!s.ok()) std::fprintf(stderr, "\nagv train: publishing version %ld failed: %s\n", e.version, s.message().c_str());
     (void)publisher->publish_status("trainer", static_cast<std::uint64_t>(e.updates), 0, static_cast<std::uint64_t>(e.version),
                                     e.eval_success);

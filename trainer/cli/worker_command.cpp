@@ -10,6 +10,7 @@
 
 #include "agv/dds/policy_subscriber.hpp"
 #include "cli/commands.hpp"
+#include "files/data_dir.hpp"
 #include "eval/episode.hpp"
 #include "export/actor_export.hpp"
 #include "learn/collector.hpp"
@@ -20,7 +21,7 @@ namespace agv::cli {
 namespace {
 
 struct WorkerArgs {
-  std::string config = std::string(AGV_SOURCE_DIR) + "/trainer/configs/default.yaml";
+  std::string config = files::data_path("configs/default.yaml");
   std::vector<std::string> trust;
   std::string id;
   int domain = 0, batch = 256;

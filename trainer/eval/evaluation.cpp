@@ -44,8 +44,8 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
   const double s0 = initial.path().project(initial.pose().position()).s;
   m.path_ratio = m.path_length / std::max(1e-6, initial.goal_s() - s0);
   if (rec.outcome == sim::Outcome::success) m.time_s = dt * rec.steps;
-  if (rec.contact && rec.contact->with.rfind("obstacle ", 0) == 0) {
-    const std::size_t i = std::stoul(rec.contact->with.substr(9));
+  if (rec.contact && rec.contact->kind == sim::Contact::Kind::obstacle) {
+    const auto i = static_cast<std::size_t>(rec.contact->index);
     m.static_collision = i < obstacles.size() && obstacles[i].velocity.x == 0.0 && obstacles[i].velocity.y == 0.0;
   }
   double jerk2 = 0.0;

@@ -5,6 +5,7 @@
 
 #include "agv/global_path.hpp"
 #include "eval/evaluation.hpp"
+#include "files/data_dir.hpp"
 #include "sim/rng.hpp"
 
 namespace agv::eval {
@@ -34,9 +35,8 @@ std::vector<std::string> suite_names() {
 }
 
 Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count, std::uint64_t seed) {
-  const std::string dir = AGV_DEFAULT_SCENARIO_DIR;
   if (name == "paper-straight" || name == "paper-turn") {
-    auto sc = sim::load_scenario(dir + "/" + name + ".yaml");
+    auto sc = sim::load_scenario(files::data_path("scenarios/" + name + ".yaml"));
     if (!sc.ok()) return sc.status();
     return std::vector<sim::Scenario>{*sc};
   }

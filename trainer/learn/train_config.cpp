@@ -4,22 +4,9 @@
 
 #include <sstream>
 
+#include "config/yaml_section.hpp"
+
 namespace agv::learn {
-namespace {
-
-// Reads key `k` of `node` into `out` when present, with the line on error.
-template <typename T>
-void read(const YAML::Node& node, const char* k, T& out, const std::string& where) {
-  const YAML::Node v = node[k];
-  if (!v) return;
-  try {
-    out = v.as<T>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error("line " + std::to_string(v.Mark().line + 1) + ": key '" + where + k + "' has the wrong type");
-  }
-}
-
-}  // namespace
 
 std::string TrainConfig::describe() const {
   std::ostringstream o;
@@ -33,65 +20,71 @@ std::string TrainConfig::describe() const {
   return o.str();
 }
 
+// Every key, its bounds and its meaning: trainer/configs/default.yaml.
 Result<TrainConfig> load_train_config(const std::string& path) {
   TrainConfig c;
   c.source = path;
   try {
     const YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap()) return Status{StatusCode::parse_error, path + ": a config is a mapping"};
-    read(root, "seed", c.seed, "");
+    const config::Section top(root, "", path, {"seed", "algo", "env", "learner", "noise", "run"});
+    top.seed("seed", c.seed);
     std::string algo = "td3";
-    read(root, "algo", algo, "");
-    if (algo != "ddpg" && algo != "td3") return Status{StatusCode::invalid_argument, path + ": key 'algo' must be ddpg or td3"};
+    top.text("algo", algo, {"ddpg", "td3"});
     c.learner.td3 = algo == "td3";
-    if (const YAML::Node e = root["env"]) {
-      read(e, "envs_per_worker", c.envs_per_worker, "env.");
-      read(e, "obstacles_min", c.scenarios.obstacles_min, "env.");
-      read(e, "obstacles_max", c.scenarios.obstacles_max, "env.");
-      read(e, "curve_probability", c.scenarios.curve_probability, "env.");
-      read(e, "moving_probability", c.scenarios.moving_probability, "env.");
-      read(e, "other_agvs", c.scenarios.other_agvs, "env.");
+    if (top.has("env")) {
+      const config::Section e(top.child("env"), "env", path,
+                              {"envs_per_worker", "obstacles_min", "obstacles_max", "curve_probability", "moving_probability", "other_agvs"});
+      e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
+      e.integer("obstacles_min", c.scenarios.obstacles_min, 0, 32);
+      e.integer("obstacles_max", c.scenarios.obstacles_max, 0, 32);
+      e.number("curve_probability", c.scenarios.curve_probability, 0.0, 1.0);
+      e.number("moving_probability", c.scenarios.moving_probability, 0.0, 1.0);
+      e.integer("other_agvs", c.scenarios.other_agvs, 0, 8);
+      if (c.scenarios.obstacles_max < c.scenarios.obstacles_min)
+        e.fail(e.child("obstacles_max"), "env.obstacles_max", "is below env.obstacles_min");
     }
-    if (const YAML::Node l = root["learner"]) {
-      read(l, "actor_hidden", c.learner.actor_hidden, "learner.");
-      read(l, "critic_hidden", c.learner.critic_hidden, "learner.");
-      read(l, "gamma", c.learner.gamma, "learner.");
-      read(l, "tau", c.learner.tau, "learner.");
-      read(l, "actor_lr", c.learner.actor_lr, "learner.");
-      read(l, "critic_lr", c.learner.critic_lr, "learner.");
-      read(l, "batch_size", c.learner.batch_size, "learner.");
-      read(l, "buffer_size", c.buffer_size, "learner.");
-      read(l, "warmup_steps", c.warmup_steps, "learner.");
-      read(l, "inserts_per_update", c.inserts_per_update, "learner.");
-      read(l, "policy_delay", c.learner.policy_delay, "learner.");
-      read(l, "target_noise", c.learner.target_noise, "learner.");
-      read(l, "target_noise_clip", c.learner.target_noise_clip, "learner.");
+    if (top.has("learner")) {
+      const config::Section l(top.child("learner"), "learner", path,
+                              {"actor_hidden", "critic_hidden", "gamma", "tau", "actor_lr", "critic_lr", "batch_size", "buffer_size",
+                               "warmup_steps", "inserts_per_update", "policy_delay", "target_noise", "target_noise_clip"});
+      l.sizes("actor_hidden", c.learner.actor_hidden, 8, 1, 4096);
+      l.sizes("critic_hidden", c.learner.critic_hidden, 8, 1, 4096);
+      l.number("gamma", c.learner.gamma, 0.0, 0.9999);
+      l.number("tau", c.learner.tau, 1e-6, 1.0);
+      l.number("actor_lr", c.learner.actor_lr, 1e-8, 1.0);
+      l.number("critic_lr", c.learner.critic_lr, 1e-8, 1.0);
+      l.integer("batch_size", c.learner.batch_size, 1, 65536);
+      l.integer("buffer_size", c.buffer_size, 1, 100000000);
+      l.integer("warmup_steps", c.warmup_steps, 0, 10000000);
+      l.integer("inserts_per_update", c.inserts_per_update, 1, 1000);
+      l.integer("policy_delay", c.learner.policy_delay, 1, 100);
+      l.number("target_noise", c.learner.target_noise, 0.0, 10.0);
+      l.number("target_noise_clip", c.learner.target_noise_clip, 0.0, 10.0);
+      if (c.buffer_size < static_cast<std::size_t>(c.learner.batch_size))
+        l.fail(l.child("buffer_size"), "learner.buffer_size", "is below learner.batch_size (" + std::to_string(c.learner.batch_size) + ")");
     }
-    if (const YAML::Node n = root["noise"]) {
-      read(n, "sigma_start", c.noise.sigma_start, "noise.");
-      read(n, "sigma_end", c.noise.sigma_end, "noise.");
-      read(n, "decay_steps", c.noise.decay_steps, "noise.");
+    if (top.has("noise")) {
+      const config::Section n(top.child("noise"), "noise", path, {"sigma_start", "sigma_end", "decay_steps"});
+      n.number("sigma_start", c.noise.sigma_start, 0.0, 10.0);
+      n.number("sigma_end", c.noise.sigma_end, 0.0, 10.0);
+      n.integer("decay_steps", c.noise.decay_steps, 0, 1000000000);
     }
-    if (const YAML::Node r = root["run"]) {
-      read(r, "export_every", c.export_every, "run.");
-      read(r, "checkpoint_every", c.checkpoint_every, "run.");
-      read(r, "checkpoint_replay", c.checkpoint_replay, "run.");
-      read(r, "eval_episodes", c.eval_episodes, "run.");
-      read(r, "sync_every", c.sync_every, "run.");
+    if (top.has("run")) {
+      const config::Section r(top.child("run"), "run", path,
+                              {"export_every", "checkpoint_every", "checkpoint_replay", "eval_episodes", "sync_every"});
+      r.integer("export_every", c.export_every, 1, 1000000000);
+      r.integer("checkpoint_every", c.checkpoint_every, 1, 1000000000);
+      r.boolean("checkpoint_replay", c.checkpoint_replay);
+      r.integer("eval_episodes", c.eval_episodes, 0, 100000);
+      r.integer("sync_every", c.sync_every, 1, 1000000000);
     }
   } catch (const YAML::BadFile&) {
     return Status{StatusCode::io_error, "cannot read config '" + path + "'"};
   } catch (const YAML::Exception& e) {
     return Status{StatusCode::parse_error, path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
-  } catch (const std::runtime_error& e) {
-    return Status{StatusCode::parse_error, path + ": " + e.what()};
+  } catch (const config::ConfigError& e) {
+    return Status{StatusCode::invalid_argument, e.what()};
   }
-  const LearnerConfig& l = c.learner;
-  if (c.envs_per_worker < 1 || c.envs_per_worker > 1024 || l.batch_size < 1 || c.buffer_size < static_cast<std::size_t>(l.batch_size) ||
-      c.inserts_per_update < 1 || !(l.gamma >= 0 && l.gamma < 1) || !(l.tau > 0 && l.tau <= 1) || !(l.actor_lr > 0) ||
-      !(l.critic_lr > 0) || l.actor_hidden.empty() || l.critic_hidden.empty() || c.export_every < 1 || c.checkpoint_every < 1 ||
-      l.policy_delay < 1 || c.eval_episodes < 0 || c.sync_every < 1)
-    return Status{StatusCode::invalid_argument, path + ": a value is out of range (see trainer/configs/default.yaml for the rules)"};
   if (Status s = c.scenarios.validate(); !s.ok()) return Status{s.code(), path + ": env: " + s.message()};
   return c;
 }

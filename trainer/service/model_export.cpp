@@ -23,7 +23,7 @@ Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const le
   if (!bytes.ok()) return Status{bytes.status().code(), "export of version " + std::to_string(version) + ": " + bytes.status().message()};
   char name[64];
   std::snprintf(name, sizeof name, "/models/actor_v%06ld.onnx", version);
-  ExportedModel e{cfg.out_dir + name, version, updates, 0.0, std::move(bytes).value()};
+  ExportedModel e{cfg.out_dir + name, version, updates, 0.0, std::move(bytes).value(), hash_to_hex(cfg.spec.hash())};
   for (const std::string& path : {e.path, cfg.out_dir + "/actor.onnx"})
     if (Status s = files::write_file_atomic(path, e.onnx); !s.ok()) return s;
   if (cfg.eval_episodes > 0) {

@@ -21,6 +21,7 @@ struct ExportedModel {
   long version = 0, updates = 0;
   double eval_success = 0.0;
   std::string onnx;  // the file's bytes
+  std::string state_spec_hash;  // hash_to_hex of the spec it was trained on
 };
 
 struct ModelExportConfig {

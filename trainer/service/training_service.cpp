@@ -1,5 +1,7 @@
 #include "service/training_service.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -293,13 +295,29 @@ class Run {
   Clock::time_point start_, last_progress_;
   double last_ups_ = 0.0;
   long updates_at_start_ = 0, exports_ = 0, restored_episodes_ = 0, rewarm_updates_ = 0;
-  ExportedModel last_export_, best_export_{"", 0, 0, -1.0, {}};
+  ExportedModel last_export_, best_export_{"", 0, 0, -1.0, {}, {}};
 };
+
+// The replay buffer is allocated whole at the start: refuse one that does not
+// fit in this machine's memory (with room for everything else) before trying.
+Status check_replay_memory(const learn::TrainConfig& cfg) {
+  const learn::TransitionLayout row{sim::state_spec_for({}).size(), ActionDecodeConfig{}.size()};
+  const double need = static_cast<double>(cfg.buffer_size) * static_cast<double>(row.stride() * sizeof(float));
+  const double have = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (have > 0 && need > 0.75 * have) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "learner.buffer_size %zu needs %.1f GB of replay memory; this machine has %.1f GB (75 %% may be used)",
+                  cfg.buffer_size, need / 1e9, have / 1e9);
+    return {StatusCode::out_of_range, msg};
+  }
+  return Status::Ok();
+}
 
 }  // namespace
 
 Result<TrainSummary> train(const learn::TrainConfig& cfg, const TrainOptions& opts, const std::function<void(const ExportedModel&)>& on_export) {
   if (opts.out_dir.empty()) return Status{StatusCode::invalid_argument, "train: no output directory"};
+  AGV_RETURN_IF_ERROR(check_replay_memory(cfg));
   Run run(cfg, opts, on_export);
   return run.run();
 }

@@ -144,17 +144,19 @@ StepResult Environment::step(double curvature, double speed) {
   r.reward.tangent = w.w_tangent * (p1.s - p0.s) / full_step;
   r.reward.normal = -w.w_normal * (std::abs(p1.lateral) - std::abs(p0.lateral)) / full_step;
 
-  auto contact = [&](Outcome o, std::string with) {
+  auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with) {
     outcome_ = o;
-    contact_ = Contact{std::move(with), pose_.position()};
+    contact_ = Contact{kind, index, std::move(with), pose_.position()};
     r.reward.collision = w.collision;
   };
   for (std::size_t i = 0; i < circles_.size() && outcome_ == Outcome::running; ++i)
-    if (overlaps(cfg_.body, pose_, circles_[i])) contact(Outcome::collision, "obstacle " + std::to_string(i));
+    if (overlaps(cfg_.body, pose_, circles_[i]))
+      contact(Outcome::collision, Contact::Kind::obstacle, static_cast<int>(i), "obstacle " + std::to_string(i));
   for (std::size_t i = 0; i < agvs_.size() && outcome_ == Outcome::running; ++i)
-    if (overlaps(cfg_.body, pose_, cfg_.body, agvs_[i].pose)) contact(Outcome::collision, "agv " + std::to_string(i));
+    if (overlaps(cfg_.body, pose_, cfg_.body, agvs_[i].pose))
+      contact(Outcome::collision, Contact::Kind::agv, static_cast<int>(i), "agv " + std::to_string(i));
   for (std::size_t i = 0; i < path_.edges().size() && outcome_ == Outcome::running; ++i)
-    if (overlaps(cfg_.body, pose_, path_.edges()[i])) contact(Outcome::edge, "edge");
+    if (overlaps(cfg_.body, pose_, path_.edges()[i])) contact(Outcome::edge, Contact::Kind::edge, -1, "edge");
 
   if (outcome_ == Outcome::running && completed(before)) outcome_ = Outcome::success;
   if (outcome_ == Outcome::running && steps_ >= max_steps_) outcome_ = Outcome::timeout;

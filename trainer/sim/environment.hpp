@@ -44,7 +44,10 @@ enum class Outcome { running, success, collision, edge, timeout };
 const char* to_string(Outcome o);
 
 struct Contact {
-  std::string with;  // "obstacle 0", "agv 1", "edge"
+  enum class Kind { obstacle, agv, edge };
+  Kind kind = Kind::obstacle;
+  int index = -1;    // which obstacle or AGV (-1 for an edge)
+  std::string with;  // the same, for people: "obstacle 0", "agv 1", "edge"
   Vec2 at;           // the AGV centre at the first contact
 };
 

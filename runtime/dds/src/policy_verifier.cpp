@@ -63,9 +63,9 @@ VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_versi
 }
 
 Result<PolicyMessage> sign_policy(std::string model_id, std::uint64_t version, std::span<const std::uint8_t> onnx,
-                                  const Ed25519Key& key, const StateSpec& spec) {
+                                  const Ed25519Key& key, const std::string& state_spec_hash) {
   PolicyMessage m;
-  m.header = {std::move(model_id), version, hash_to_hex(spec.hash()), sha256(onnx), key.key_id()};
+  m.header = {std::move(model_id), version, state_spec_hash, sha256(onnx), key.key_id()};
   auto sig = key.sign(as_bytes(signed_bytes(m.header)));
   if (!sig.ok()) return sig.status();
   m.signature = *sig;

@@ -52,8 +52,14 @@ using VerifyResult = std::variant<std::unique_ptr<SlotEntry>, Rejection>;
 
 VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_version, const VerifierConfig& cfg);
 
-// The trainer's side: fill in digest, key id and signature.
+// The trainer's side: fill in digest, key id and signature. The header
+// claims the state spec `state_spec_hash` (hash_to_hex; the model's own
+// agv.state_spec_hash when pushing a file).
 Result<PolicyMessage> sign_policy(std::string model_id, std::uint64_t version, std::span<const std::uint8_t> onnx,
-                                  const Ed25519Key& key, const StateSpec& spec);
+                                  const Ed25519Key& key, const std::string& state_spec_hash);
+inline Result<PolicyMessage> sign_policy(std::string model_id, std::uint64_t version, std::span<const std::uint8_t> onnx,
+                                         const Ed25519Key& key, const StateSpec& spec) {
+  return sign_policy(std::move(model_id), version, onnx, key, hash_to_hex(spec.hash()));
+}
 
 }  // namespace agv::dds

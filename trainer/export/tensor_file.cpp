@@ -1,4 +1,4 @@
-#include "agv/tensor_file.hpp"
+#include "export/tensor_file.hpp"
 
 #include <onnx/onnx_pb.h>
 

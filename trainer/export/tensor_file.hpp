@@ -1,5 +1,6 @@
 #pragma once
-// Serialized ONNX TensorProto files (the layout of ONNX's node tests:
+// Serialized ONNX TensorProto files, a tool format for `agv onnx run` and the
+// conformance tests, not something vehicles read (the layout of ONNX's node tests:
 // test_data_set_N/input_K.pb, output_K.pb), float32 only.
 #include <cstdint>
 #include <string>
