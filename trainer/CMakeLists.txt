@@ -39,7 +39,7 @@ endfunction()
 
 # Bottom: a dense network as a value; files written whole.
 agv_folder(agv_nn nn PUBLIC Eigen3::Eigen)
-agv_folder(agv_files files SOURCES files/atomic_file.cpp files/data_dir.cpp PUBLIC agv_runtime)
+agv_folder(agv_files files SOURCES files/atomic_file.cpp files/crc32c.cpp files/data_dir.cpp PUBLIC agv_runtime)
 
 # The shipped files, where files::data_dir() finds them: <prefix>/share/agv-tentacle,
 # linked into the build tree so that build/bin/agv finds them as an installed one does.
@@ -119,6 +119,8 @@ add_executable(agv
   cli/main.cpp
   cli/scenario_arg.cpp
   cli/json_out.cpp
+  cli/errors.cpp
+  cli/arg_checks.cpp
   cli/sim_command.cpp
   cli/bench_command.cpp
   cli/onnx_command.cpp

@@ -5,6 +5,7 @@
 
 #include "bench/benchmarks.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 
 namespace agv::cli {
 namespace {
@@ -22,7 +23,7 @@ int run_bench(const BenchArgs& a) {
   else if (a.target == "runtime") bench::register_runtime_benchmarks();
   else if (a.target == "learner") bench::register_learner_benchmarks(a.hidden, a.batch);
   else {
-    std::fprintf(stderr, "agv bench: unknown target '%s' (known: sim, runtime, learner)\n", a.target.c_str());
+    fail("bench", "unknown target '" + a.target + "' (known: sim, runtime, learner)");
     return 2;
   }
   std::vector<std::string> args = {"agv-bench", "--benchmark_min_time=" + std::to_string(a.min_time)};

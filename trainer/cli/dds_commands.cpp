@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -16,7 +17,9 @@
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/dds/policy_subscriber.hpp"
 #include "agv/model_contract.hpp"
+#include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 #include "files/data_dir.hpp"
 #include "cli/scenario_arg.hpp"
 #include "eval/evaluation.hpp"
@@ -24,11 +27,6 @@
 
 namespace agv::cli {
 namespace {
-
-int fail(const char* cmd, const Status& s) {
-  std::fprintf(stderr, "agv %s: %s\n", cmd, s.message().c_str());
-  return 2;
-}
 
 Result<std::string> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -45,13 +43,20 @@ struct KeygenArgs {
 };
 
 int run_keygen(const KeygenArgs& a) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // --out names the key pair's base name: OUT.key and OUT.pub.
+  if (a.out.empty() || a.out.back() == '/' || fs::is_directory(a.out, ec))
+    return fail("keygen", {StatusCode::invalid_argument, "--out '" + a.out + "' is a folder; give a base name such as DIR/trainer"});
+  for (const char* ext : {".key", ".pub"})
+    if (fs::exists(a.out + ext, ec))
+      return fail("keygen", {StatusCode::invalid_argument, "'" + a.out + ext + "' exists; a key is never overwritten (remove it first)"});
   auto key = dds::Ed25519Key::generate();
   if (!key.ok()) return fail("keygen", key.status());
   std::string private_path = a.out, public_path = a.out;
   private_path += ".key";
   public_path += ".pub";
   if (Status s = key->save(private_path, public_path); !s.ok()) return fail("keygen", s);
-  ::chmod(private_path.c_str(), 0600);
   std::printf("wrote %s.key (private, keep it on the trainer) and %s.pub (give it to vehicles); key id %s\n", a.out.c_str(),
               a.out.c_str(), key->key_id().c_str());
   return 0;
@@ -226,9 +231,9 @@ Runner add_vehicle_command(CLI::App& app) {
   sub->add_option("--model", args->model, "The model it starts with");
   sub->add_option("--trust", args->trust, "Trusted public key(s) (agv keygen)")->required()->check(CLI::ExistingFile);
   sub->add_option("--domain", args->domain, "DDS domain id (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
-  sub->add_option("--seconds", args->seconds, "Run this long")->check(CLI::PositiveNumber);
+  sub->add_option("--seconds", args->seconds, "Run this long")->check(finite_positive());
   sub->add_option("--id", args->vehicle_id, "Vehicle id on agv/vehicle");
-  sub->add_option("--seed", args->seed, "Seed of the random scenarios");
+  sub->add_option("--seed", args->seed, "Seed of the random scenarios")->check(seed_check());
   sub->add_flag("--realtime", args->realtime, "Decide at 10 Hz wall clock (default: as fast as it can)");
   sub->add_flag("!--no-shield", args->shield, "Turn the safety shield off");
   sub->add_flag("--json", args->json, "One JSON line per event");

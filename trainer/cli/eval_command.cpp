@@ -7,7 +7,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 #include "files/data_dir.hpp"
 #include "cli/json_out.hpp"
 #include "cli/scenario_arg.hpp"
@@ -26,10 +28,7 @@ struct EvalArgs {
   bool json = false, shield = false, straight = false, markdown = false;
 };
 
-int fail(const Status& s) {
-  std::fprintf(stderr, "agv eval: %s\n", s.message().c_str());
-  return 2;
-}
+int fail(const Status& s) { return cli::fail("eval", s); }
 
 double json_number(double v) { return std::isfinite(v) ? v : -1.0; }  // JSON has no NaN: -1 = not applicable
 
@@ -175,7 +174,7 @@ Runner add_eval_command(CLI::App& app) {
   sub->add_option("--scenario", args->scenario, "Scenario file, shipped name, or 'random' (when no --suite)");
   sub->add_option("--episodes", args->episodes, "Scenarios of a random suite (default 500; 200 for --scenario random)")
       ->check(CLI::Range(1, 1000000));
-  sub->add_option("--seed", args->seed, "Seed set of the random suites (never used in training; 0 is the trainer's validation set)");
+  sub->add_option("--seed", args->seed, "Seed set of the random suites (never used in training; 0 is the trainer's validation set)")->check(seed_check());
   sub->add_flag("--shield", args->shield, "drl with the safety shield (off by default: judge the policy itself)");
   sub->add_flag("--straight", args->straight, "--scenario random: straight aisles only");
   sub->add_option("--png", args->png, "Picture of a single-scenario suite with every planner's trajectory");

@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 #include "files/data_dir.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/suites.hpp"
@@ -22,10 +24,7 @@ struct FiguresArgs {
   std::uint64_t seed = 1;
 };
 
-int fail(const Status& s) {
-  std::fprintf(stderr, "agv figures: %s\n", s.message().c_str());
-  return 2;
-}
+int fail(const Status& s) { return cli::fail("figures", s); }
 
 Status paper_figure(const std::string& suite, const std::string& path, const std::shared_ptr<const CompiledModel>& model) {
   auto scenarios = eval::make_suite(suite, 1, 1);
@@ -108,7 +107,7 @@ Runner add_figures_command(CLI::App& app) {
   sub->add_option("--model", args->model, "ONNX actor for drl");
   sub->add_option("--run", args->run, "A training run's folder (for Fig. 3 from its episodes.csv)")->check(CLI::ExistingDirectory);
   sub->add_option("--episodes", args->episodes, "Scenarios per density point and planner")->check(CLI::Range(1, 100000));
-  sub->add_option("--seed", args->seed, "Seed set of the density suites");
+  sub->add_option("--seed", args->seed, "Seed set of the density suites")->check(seed_check());
   return [args] { return run_figures(*args); };
 }
 

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"agv-tentacle: DRL tentacle obstacle avoidance for AGVs (simulator, trainer, tools)"};
@@ -25,6 +26,17 @@ int main(int argc, char** argv) {
   add(agv::cli::add_vehicle_command);
   add(agv::cli::add_worker_command);
   add(agv::cli::add_figures_command);
+  // An unknown subcommand says so, with the list (CLI11 would only say that
+  // one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+      found = found || sub->check_name(argv[1]);
+    }
+    if (!found) return agv::cli::fail("", "unknown subcommand '" + std::string(argv[1]) + "' (known: " + known + ")");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -32,15 +44,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "agv: %s\n", e.what());
-    return 2;
+    return agv::cli::fail("", e.what());
   }
   try {
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "agv: %s\n", e.what());
-    return 2;
+    return agv::cli::fail("", e.what());
   }
   return 2;
 }

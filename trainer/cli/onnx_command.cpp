@@ -6,6 +6,7 @@
 #include "agv/onnx_model.hpp"
 #include "export/tensor_file.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 
 namespace agv::cli {
 namespace {
@@ -17,10 +18,7 @@ struct OnnxArgs {
   bool json = false;
 };
 
-int fail(const Status& s) {
-  std::fprintf(stderr, "agv onnx: %s\n", s.message().c_str());
-  return 2;
-}
+int fail(const Status& s) { return cli::fail("onnx", s); }
 
 nlohmann::json info_json(const TensorInfo& t) { return {{"name", t.name}, {"shape", t.shape}}; }
 

@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 #include "cli/json_out.hpp"
 #include "cli/scenario_arg.hpp"
 #include "policies/scripted_policies.hpp"
@@ -21,10 +23,7 @@ struct SimArgs {
   int fan_every = 30;
 };
 
-int fail(const Status& s) {
-  std::fprintf(stderr, "agv sim: %s\n", s.message().c_str());
-  return 2;
-}
+int fail(const Status& s) { return cli::fail("sim", s); }
 
 int run_sim(const SimArgs& a) {
   auto scenario = resolve_scenario(a.scenario, a.seed);
@@ -69,7 +68,7 @@ Runner add_sim_command(CLI::App& app) {
   sub->add_option("--policy", args->policy, "straight | tentacle-rule")
       ->check(CLI::IsMember({"straight", "tentacle-rule"}));
   sub->add_option("--png", args->png, "Write a picture of the episode to this PNG file");
-  sub->add_option("--seed", args->seed, "Seed for --scenario random");
+  sub->add_option("--seed", args->seed, "Seed for --scenario random")->check(seed_check());
   sub->add_option("--fan-every", args->fan_every, "Draw the tentacle fan every N steps in the PNG")->check(CLI::Range(1, 100000));
   sub->add_flag("--json", args->json, "Print one JSON object: outcome, collision, steps, trajectory, reward");
   return [args] { return run_sim(*args); };

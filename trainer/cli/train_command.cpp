@@ -1,13 +1,16 @@
 // agv train: the training service (see service/training_service.hpp).
 #include <csignal>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 #include "files/data_dir.hpp"
 #include "agv/dds/policy_publisher.hpp"
 #include "service/training_service.hpp"
@@ -21,8 +24,9 @@ struct TrainArgs {
   int threads = 2;
   long steps = -1;
   double minutes = -1;
-  long seed = -1;
-  bool resume = false, json = false;
+  std::uint64_t seed = 0;
+  CLI::Option* seed_option = nullptr;  // given or not
+  bool resume = false, force = false, json = false;
   std::string publish_key, model_id = "agv_actor";
   int domain = 0, local_workers = -1;
   long version_base = 0;
@@ -32,13 +36,42 @@ struct TrainArgs {
 
 extern "C" void request_stop(int) { service::g_stop_requested.store(true); }
 
+// Never lose a run: a folder that holds one is continued (--resume), set
+// aside whole (--force: renamed to OUT.old-N), or refused.
+Status prepare_out_dir(const TrainArgs& a) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out(a.out);
+  const bool has_checkpoint = fs::exists(out / "checkpoint.bin", ec);
+  if (a.resume) {
+    if (!has_checkpoint) return {StatusCode::invalid_argument, "--resume: no checkpoint.bin in '" + a.out + "' to resume from"};
+    return Status::Ok();
+  }
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) return {StatusCode::invalid_argument, "--out '" + a.out + "' is not a folder"};
+  bool holds_run = false;
+  for (const char* f : {"checkpoint.bin", "actor.onnx", "best.onnx", "metrics.csv", "episodes.csv", "models"})
+    holds_run = holds_run || fs::exists(out / f, ec);
+  if (!holds_run) return Status::Ok();
+  if (!a.force)
+    return {StatusCode::invalid_argument, "'" + a.out + "' holds a training run; --resume continues it, --force sets it aside and starts anew"};
+  for (int n = 1; n < 1000; ++n) {
+    const fs::path aside = a.out + ".old-" + std::to_string(n);
+    if (fs::exists(aside, ec)) continue;
+    fs::rename(out, aside, ec);
+    if (ec) return {StatusCode::io_error, "cannot set '" + a.out + "' aside: " + ec.message()};
+    std::fprintf(stderr, "agv train: the earlier run in '%s' is kept as '%s'\n", a.out.c_str(), aside.c_str());
+    return Status::Ok();
+  }
+  return {StatusCode::io_error, "too many runs set aside next to '" + a.out + "'"};
+}
+
 int run_train(const TrainArgs& a) {
   auto cfg = learn::load_train_config(a.config);
   if (!cfg.ok()) {
-    std::fprintf(stderr, "agv train: %s\n", cfg.status().message().c_str());
-    return 2;
+    return fail("train", cfg.status());
   }
-  if (a.seed >= 0) cfg->seed = static_cast<std::uint64_t>(a.seed);
+  if (a.seed_option->count() > 0) cfg->seed = a.seed;
+  if (Status s = prepare_out_dir(a); !s.ok()) return fail("train", s);
   service::TrainOptions opts;
   opts.out_dir = a.out;
   opts.threads = a.threads;
@@ -56,13 +89,11 @@ int run_train(const TrainArgs& a) {
   if (!a.publish_key.empty()) {
     auto k = dds::Ed25519Key::load_private_pem(a.publish_key);
     if (!k.ok()) {
-      std::fprintf(stderr, "agv train: %s\n", k.status().message().c_str());
-      return 2;
+      return fail("train", k.status());
     }
     auto p = dds::PolicyPublisher::create(a.domain);
     if (!p.ok()) {
-      std::fprintf(stderr, "agv train: %s\n", p.status().message().c_str());
-      return 2;
+      return fail("train", p.status());
     }
     key.emplace(std::move(k).value());
     publisher.emplace(std::move(p).value());
@@ -80,9 +111,10 @@ int run_train(const TrainArgs& a) {
                                     e.eval_success);
   };
   auto summary = service::train(*cfg, opts, on_export);
+  if (summary.ok() && !summary->diverged.empty())
+    return fail("train", "stopped: learning diverged (" + summary->diverged + "); nothing was written after it, the last good checkpoint and models are kept", 1);
   if (!summary.ok()) {
-    std::fprintf(stderr, "agv train: %s\n", summary.status().message().c_str());
-    return 2;
+    return fail("train", summary.status());
   }
   nlohmann::json j = {{"updates", summary->updates},      {"env_steps", summary->env_steps},
                       {"episodes", summary->episodes},    {"seconds", summary->seconds},
@@ -107,9 +139,10 @@ Runner add_train_command(CLI::App& app) {
   sub->add_option("--threads", args->threads, "Threads: 1 = interleaved and bit-for-bit repeatable; N = N-1 workers + learner")
       ->check(CLI::Range(1, 64));
   auto* steps = sub->add_option("--steps", args->steps, "Stop after this many learner updates")->check(CLI::PositiveNumber);
-  sub->add_option("--minutes", args->minutes, "Stop after this much wall time")->check(CLI::PositiveNumber)->excludes(steps);
-  sub->add_option("--seed", args->seed, "Override the config's seed")->check(CLI::NonNegativeNumber);
-  sub->add_flag("--resume", args->resume, "Continue from OUT/checkpoint.bin");
+  sub->add_option("--minutes", args->minutes, "Stop after this much wall time")->check(finite_positive())->excludes(steps);
+  args->seed_option = sub->add_option("--seed", args->seed, "Override the config's seed")->check(seed_check());
+  auto* resume = sub->add_flag("--resume", args->resume, "Continue from OUT/checkpoint.bin");
+  sub->add_flag("--force", args->force, "OUT holds an earlier run: keep it as OUT.old-N and start anew")->excludes(resume);
   sub->add_flag("--json", args->json, "Print the summary as JSON");
   sub->add_option("--publish-key", args->publish_key, "Sign every exported model with this key and hot-push it over DDS")
       ->check(CLI::ExistingFile);

@@ -9,7 +9,9 @@
 #include <random>
 
 #include "agv/dds/policy_subscriber.hpp"
+#include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
+#include "cli/errors.hpp"
 #include "files/data_dir.hpp"
 #include "eval/episode.hpp"
 #include "export/actor_export.hpp"
@@ -32,10 +34,7 @@ struct WorkerArgs {
 std::atomic<bool> g_worker_stop{false};
 extern "C" void worker_stop(int) { g_worker_stop.store(true); }
 
-int fail(const Status& s) {
-  std::fprintf(stderr, "agv worker: %s\n", s.message().c_str());
-  return 2;
-}
+int fail(const Status& s) { return cli::fail("worker", s); }
 
 // The slot needs a model before the first update arrives: a version-0
 // placeholder, never used to act (the worker explores uniformly until then).
@@ -119,8 +118,8 @@ Runner add_worker_command(CLI::App& app) {
   sub->add_option("--config", args->config, "Training config (environments, noise)")->check(CLI::ExistingFile);
   sub->add_option("--trust", args->trust, "Trusted public key(s) for policy updates")->required()->check(CLI::ExistingFile);
   sub->add_option("--domain", args->domain, "DDS domain id (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
-  sub->add_option("--seconds", args->seconds, "Run this long")->check(CLI::PositiveNumber);
-  sub->add_option("--seed", args->seed, "Seed of this worker's scenarios and noise");
+  sub->add_option("--seconds", args->seconds, "Run this long")->check(finite_positive());
+  sub->add_option("--seed", args->seed, "Seed of this worker's scenarios and noise")->check(seed_check());
   sub->add_option("--batch", args->batch, "Transitions per published batch")->check(CLI::Range(1, 16384));
   sub->add_option("--id", args->id, "Worker id");
   return [args] { return run_worker(*args); };

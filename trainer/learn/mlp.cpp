@@ -113,6 +113,12 @@ std::vector<nn::DenseLayer> Mlp::to_dense() const {
   return out;
 }
 
+bool Mlp::finite() const {
+  for (const Layer& L : layers_)
+    if (!L.W.allFinite() || !L.b.allFinite()) return false;
+  return true;
+}
+
 std::size_t Mlp::parameter_count() const {
   std::size_t n = 0;
   for (const Layer& L : layers_) n += static_cast<std::size_t>(L.W.size() + L.b.size());

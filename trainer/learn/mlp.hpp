@@ -53,6 +53,7 @@ class Mlp {
   void soft_update(const Mlp& other, float tau);
   std::vector<nn::DenseLayer> to_dense() const;
   std::size_t parameter_count() const;
+  bool finite() const;  // every weight and bias
 
  private:
   std::vector<Layer> layers_;

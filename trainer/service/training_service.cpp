@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -90,10 +91,13 @@ class Run {
     if (opts_.threads <= 1 && !collectors_.empty() && !remote_) single_threaded();
     else multi_threaded();
     remote_.reset();
-    // Final export and checkpoint, also after SIGINT/SIGTERM.
     drain_episodes();
-    export_model();
-    if (Status s = checkpoint(); !s.ok()) return s;
+    // Final export and checkpoint, also after SIGINT/SIGTERM; never of a
+    // diverged learner.
+    if (diverged_.empty()) {
+      export_model();
+      if (Status s = checkpoint(); !s.ok()) return s;
+    }
     log_->end_progress();
     TrainSummary sum;
     sum.updates = learner_.updates();
@@ -102,6 +106,7 @@ class Run {
     sum.seconds = seconds();
     sum.last = last_export_;
     sum.best = best_export_;
+    sum.diverged = diverged_;
     return sum;
   }
 
@@ -113,7 +118,7 @@ class Run {
   double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
   bool should_stop() const {
-    if (g_stop_requested.load()) return true;
+    if (g_stop_requested.load() || !diverged_.empty()) return true;
     if (opts_.max_updates >= 0 && learner_.updates() >= opts_.max_updates) return true;
     if (opts_.max_minutes >= 0 && seconds() >= 60.0 * opts_.max_minutes) return true;
     return false;
@@ -136,6 +141,10 @@ class Run {
     replay_.sample(cfg_.learner.batch_size, learner_rng_, batch_);
     stats_ = learner_.update(batch_, learner_rng_);
     const long u = learner_.updates();
+    if (!std::isfinite(stats_.critic_loss) || !std::isfinite(stats_.actor_q)) {
+      diverged_ = "a non-finite critic loss or Q value at update " + std::to_string(u);
+      return;
+    }
     if (u % cfg_.sync_every == 0) {
       auto actor = std::make_shared<Mlp>(learner_.actor());
       std::lock_guard<std::mutex> lock(share_.mu);
@@ -221,6 +230,10 @@ class Run {
 
   void export_model() {
     if (learner_.updates() == 0 || learner_.updates() == last_export_.updates) return;
+    if (!learner_.actor().finite()) {
+      diverged_ = "a non-finite actor weight at update " + std::to_string(learner_.updates());
+      return;
+    }
     auto e = export_and_evaluate(export_cfg_, learner_.actor(), opts_.version_base + ++exports_, learner_.updates(),
                                  limiter_.inserts());
     if (!e.ok()) {
@@ -237,6 +250,12 @@ class Run {
   }
 
   Status checkpoint() {
+    const learn::DdpgLearner::State nets = learner_.state();
+    for (const Mlp* net : {nets.actor, nets.actor_target, nets.critic1, nets.critic1_target, nets.critic2, nets.critic2_target})
+      if (!net->finite()) {
+        diverged_ = "a non-finite network weight at update " + std::to_string(learner_.updates());
+        return Status::Ok();  // the last good checkpoint stays
+      }
     learn::CheckpointData d;
     d.config = cfg_.describe();
     d.counters = {learner_.updates(), limiter_.inserts(), log_->episodes(), exports_, best_export_.eval_success};
@@ -295,6 +314,7 @@ class Run {
   Clock::time_point start_, last_progress_;
   double last_ups_ = 0.0;
   long updates_at_start_ = 0, exports_ = 0, restored_episodes_ = 0, rewarm_updates_ = 0;
+  std::string diverged_;  // why learning stopped, when it diverged
   ExportedModel last_export_, best_export_{"", 0, 0, -1.0, {}, {}};
 };
 

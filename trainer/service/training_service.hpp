@@ -30,6 +30,10 @@ struct TrainSummary {
   long updates = 0, env_steps = 0, episodes = 0;
   double seconds = 0.0;
   ExportedModel last, best;
+  // Not empty: the run stopped because learning diverged (a non-finite loss
+  // or weight). Nothing was exported or checkpointed after it: the last
+  // good checkpoint and models stay as they were.
+  std::string diverged;
 };
 
 // Set by SIGINT/SIGTERM handlers: the run stops at the next update,

@@ -1,5 +1,8 @@
 #include "agv/dds/policy_signature.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <openssl/evp.h>
 #include <openssl/pem.h>
 
@@ -77,14 +80,27 @@ Result<Ed25519Key> Ed25519Key::load_public_pem(const std::string& path) {
   return Ed25519Key(p);
 }
 
+namespace {
+
+// A new file only (never over an existing key), readable by its owner only
+// when `secret`, from the moment it exists.
+File create_new(const std::string& path, bool secret) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, secret ? 0600 : 0644);
+  return File(fd >= 0 ? ::fdopen(fd, "w") : nullptr);
+}
+
+}  // namespace
+
 Status Ed25519Key::save(const std::string& private_path, const std::string& public_path) const {
   {
-    File f(std::fopen(private_path.c_str(), "w"));
-    if (!f || PEM_write_PrivateKey(f.get(), key(pkey_), nullptr, nullptr, 0, nullptr, nullptr) != 1)
+    File f = create_new(private_path, true);
+    if (!f) return {StatusCode::io_error, "cannot create '" + private_path + "' (it must not exist yet)"};
+    if (PEM_write_PrivateKey(f.get(), key(pkey_), nullptr, nullptr, 0, nullptr, nullptr) != 1)
       return {StatusCode::io_error, "cannot write '" + private_path + "'"};
   }
-  File f(std::fopen(public_path.c_str(), "w"));
-  if (!f || PEM_write_PUBKEY(f.get(), key(pkey_)) != 1) return {StatusCode::io_error, "cannot write '" + public_path + "'"};
+  File f = create_new(public_path, false);
+  if (!f) return {StatusCode::io_error, "cannot create '" + public_path + "' (it must not exist yet)"};
+  if (PEM_write_PUBKEY(f.get(), key(pkey_)) != 1) return {StatusCode::io_error, "cannot write '" + public_path + "'"};
   return Status::Ok();
 }
 
