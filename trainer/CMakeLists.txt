@@ -62,7 +62,7 @@ agv_folder(agv_sim sim
   SOURCES sim/scenario.cpp sim/path_smoother.cpp sim/footprint.cpp sim/laser_scanner.cpp sim/environment.cpp
           sim/random_scenario.cpp
   PUBLIC agv_runtime
-  PRIVATE yaml-cpp ${CHOLMOD_LIBRARY})
+  PRIVATE agv_config yaml-cpp ${CHOLMOD_LIBRARY})
 target_include_directories(agv_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 # Scripted baselines (tentacle rule, APF) behind the simulator's policy interface.

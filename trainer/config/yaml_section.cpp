@@ -20,21 +20,26 @@ int line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1
 
 }  // namespace
 
-Section::Section(const YAML::Node& node, std::string prefix, std::string file, std::initializer_list<const char*> known)
-    : node_(node), prefix_(std::move(prefix)), file_(std::move(file)) {
-  if (!node_.IsMap()) fail(node_, prefix_.empty() ? "<root>" : prefix_, "expected a mapping of keys");
+std::optional<KeyProblem> key_problem(const YAML::Node& node, std::initializer_list<const char*> known) {
   std::set<std::string> seen;
-  for (const auto& kv : node_) {
+  for (const auto& kv : node) {
     const std::string key = kv.first.Scalar();
     bool ok = false;
     for (const char* k : known) ok = ok || key == k;
     if (!ok) {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      fail(kv.first, name(key.c_str()), "unknown key (known: " + list + ")");
+      return KeyProblem{kv.first, key, "unknown key (known: " + list + ")"};
     }
-    if (!seen.insert(key).second) fail(kv.first, name(key.c_str()), "given twice");
+    if (!seen.insert(key).second) return KeyProblem{kv.first, key, "given twice"};
   }
+  return std::nullopt;
+}
+
+Section::Section(const YAML::Node& node, std::string prefix, std::string file, std::initializer_list<const char*> known)
+    : node_(node), prefix_(std::move(prefix)), file_(std::move(file)) {
+  if (!node_.IsMap()) fail(node_, prefix_.empty() ? "<root>" : prefix_, "expected a mapping of keys");
+  if (auto p = key_problem(node_, known)) fail(p->at, name(p->key.c_str()), p->what);
 }
 
 void Section::fail(const YAML::Node& at, const std::string& key, const std::string& what) const {

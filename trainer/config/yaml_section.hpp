@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,8 +21,16 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A number the way people write it in an error: 0.999, 1e+06, 32.
+// A number the way people write it in an error: 0.999, 1000000, 32.
 std::string plain(double v);
+
+// The first key of mapping `node` that is not in `known`, or that appears
+// twice, with what is wrong; none when every key is fine.
+struct KeyProblem {
+  YAML::Node at;
+  std::string key, what;
+};
+std::optional<KeyProblem> key_problem(const YAML::Node& node, std::initializer_list<const char*> known);
 
 class Section {
  public:

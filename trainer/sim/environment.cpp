@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "config/yaml_section.hpp"
 #include "sim/completion.hpp"
 #include "sim/kinematics.hpp"
 
@@ -52,7 +53,12 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
   if (!std::isfinite(sc.start.x) || !std::isfinite(sc.start.y) || !std::isfinite(sc.start.theta))
     return Status{StatusCode::invalid_argument, "start pose is not finite"};
   env.pose_ = sc.start;
-  const double s0 = env.path_.project(sc.start.position()).s;
+  // The start must make sense: inside the aisle, on the path's first part.
+  const PathProjection start = env.path_.project(sc.start.position());
+  if (!(std::abs(start.lateral) < 0.5 * sc.aisle_width))
+    return Status{StatusCode::invalid_argument, "the start lies " + config::plain(std::abs(start.lateral)) +
+                                                    " m from the path, outside the aisle (half width " + config::plain(0.5 * sc.aisle_width) + " m)"};
+  const double s0 = start.s;
   env.goal_s_ = s0 + sc.goal_distance;
   if (env.goal_s_ > env.path_.length() + 1e-9)
     return Status{StatusCode::invalid_argument, "the goal (" + std::to_string(sc.goal_distance) +
@@ -115,7 +121,12 @@ ZoneContacts Environment::zone_contacts(double curvature) const {
 }
 
 bool Environment::completed(const Pose2& before) const {
-  return avoidance_complete(pose_.position(), before.position(), path_.point_at(goal_s_), path_.tangent_at(goal_s_));
+  // Eq. (1), and near p_target: crossing the target's line far from the
+  // aisle is not an arrival.
+  const Vec2 target = path_.point_at(goal_s_);
+  const double tolerance = 0.5 * path_.aisle_width() + cfg_.body.length;
+  return avoidance_complete(pose_.position(), before.position(), target, path_.tangent_at(goal_s_)) &&
+         norm(pose_.position() - target) <= tolerance;
 }
 
 StepResult Environment::step(double curvature, double speed) {

@@ -2,10 +2,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
+
+#include "config/yaml_section.hpp"
 
 namespace agv::sim {
 namespace {
@@ -47,22 +53,39 @@ double positive(const YAML::Node& map, const std::string& name, const std::strin
   return v;
 }
 
+// Within the documented limits (scenario.hpp), so that no file can make the
+// simulator allocate without bound.
+double bounded(double v, const YAML::Node& at, const std::string& key, double lo, double hi) {
+  if (!(v >= lo && v <= hi)) fail(at, key, config::plain(v) + " is outside [" + config::plain(lo) + ", " + config::plain(hi) + "]");
+  return v;
+}
+double coordinate(const YAML::Node& map, const std::string& name, const std::string& key) {
+  return bounded(number(map, name, key), map[name], key, -kMaxCoordinate, kMaxCoordinate);
+}
+
 Vec2 point(const YAML::Node& node, const std::string& key) {
   if (!node.IsSequence() || node.size() != 2) fail(node, key, "expected a point [x, y]");
-  return {number(node[0], key + "[0]"), number(node[1], key + "[1]")};
+  return {bounded(number(node[0], key + "[0]"), node[0], key + "[0]", -kMaxCoordinate, kMaxCoordinate),
+          bounded(number(node[1], key + "[1]"), node[1], key + "[1]", -kMaxCoordinate, kMaxCoordinate)};
 }
 
-void require_map(const YAML::Node& node, const std::string& key) {
+// A mapping whose keys are all in `known`, none twice.
+void require_map(const YAML::Node& node, const std::string& key, std::initializer_list<const char*> known) {
   if (!node.IsMap()) fail(node, key, "expected a mapping");
+  if (auto p = config::key_problem(node, known)) fail(p->at, key + "." + p->key, p->what);
 }
+
 
 Pose2 pose(const YAML::Node& node, const std::string& key) {
-  require_map(node, key);
-  return {number(node, "x", key + ".x"), number(node, "y", key + ".y"), number_or(node, "theta", key + ".theta", 0.0)};
+  require_map(node, key, {"x", "y", "theta"});
+  const double theta = number_or(node, "theta", key + ".theta", 0.0);
+  if (node["theta"]) bounded(theta, node["theta"], key + ".theta", -4 * M_PI, 4 * M_PI);
+  return {coordinate(node, "x", key + ".x"), coordinate(node, "y", key + ".y"), theta};
 }
 
 std::vector<PathItem> path_items(const YAML::Node& node, const std::string& key) {
   if (!node.IsSequence() || node.size() < 2) fail(node, key, "expected a list of at least two items (points [x, y] or arcs)");
+  if (node.size() > kMaxPathItems) fail(node, key, std::to_string(node.size()) + " items exceed the limit of " + std::to_string(kMaxPathItems));
   std::vector<PathItem> items;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node item = node[i];
@@ -70,11 +93,12 @@ std::vector<PathItem> path_items(const YAML::Node& node, const std::string& key)
     if (item.IsSequence()) {
       items.emplace_back(point(item, k));
     } else if (item.IsMap() && item["arc"]) {
+      require_map(item, k, {"arc"});
       const YAML::Node arc = item["arc"];
-      require_map(arc, k + ".arc");
+      require_map(arc, k + ".arc", {"radius", "angle_deg"});
       const double angle = number(arc, "angle_deg", k + ".arc.angle_deg");
       if (angle == 0 || std::abs(angle) > 360) fail(arc["angle_deg"], k + ".arc.angle_deg", "must be non-zero and within [-360, 360]");
-      items.emplace_back(PathArc{positive(arc, "radius", k + ".arc.radius"), angle});
+      items.emplace_back(PathArc{bounded(positive(arc, "radius", k + ".arc.radius"), arc["radius"], k + ".arc.radius", 0.0, kMaxCoordinate), angle});
     } else {
       fail(item, k, "expected a point [x, y] or {arc: {radius: R, angle_deg: A}}");
     }
@@ -85,52 +109,59 @@ std::vector<PathItem> path_items(const YAML::Node& node, const std::string& key)
 
 Scenario parse(const YAML::Node& root) {
   if (!root.IsMap()) fail(root, "<root>", "a scenario is a mapping");
+  if (auto p = config::key_problem(root, {"name", "aisle_width", "path", "start", "obstacles", "agvs", "seed", "goal_distance", "max_steps"}))
+    fail(p->at, p->key, p->what);
   Scenario sc;
-  static const char* known[] = {"name", "aisle_width", "path", "start", "obstacles", "agvs", "seed", "goal_distance", "max_steps"};
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    bool ok = false;
-    for (const char* k : known) ok = ok || key == k;
-    if (!ok) fail(kv.first, key, "unknown key");
+  if (root["name"]) {
+    if (!root["name"].IsScalar()) fail(root["name"], "name", "expected a text");
+    sc.name = root["name"].Scalar();
   }
-  if (root["name"]) sc.name = root["name"].as<std::string>();
-  sc.aisle_width = positive(root, "aisle_width", "aisle_width");
+  sc.aisle_width = bounded(positive(root, "aisle_width", "aisle_width"), root["aisle_width"], "aisle_width", 0.0, kMaxAisleWidth);
   if (!root["path"]) fail(root, "path", "missing");
   sc.path = path_items(root["path"], "path");
   if (!root["start"]) fail(root, "start", "missing");
   sc.start = pose(root["start"], "start");
   if (const YAML::Node obs = root["obstacles"]) {
     if (!obs.IsSequence()) fail(obs, "obstacles", "expected a list");
+    if (obs.size() > kMaxObstacles) fail(obs, "obstacles", std::to_string(obs.size()) + " exceed the limit of " + std::to_string(kMaxObstacles));
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const std::string k = "obstacles[" + std::to_string(i) + "]";
-      require_map(obs[i], k);
+      require_map(obs[i], k, {"x", "y", "r", "vx", "vy"});
       ObstacleSpec o;
-      o.position = {number(obs[i], "x", k + ".x"), number(obs[i], "y", k + ".y")};
-      o.radius = positive(obs[i], "r", k + ".r");
+      o.position = {coordinate(obs[i], "x", k + ".x"), coordinate(obs[i], "y", k + ".y")};
+      o.radius = bounded(positive(obs[i], "r", k + ".r"), obs[i]["r"], k + ".r", 0.0, kMaxObstacleRadius);
       o.velocity = {number_or(obs[i], "vx", k + ".vx", 0.0), number_or(obs[i], "vy", k + ".vy", 0.0)};
+      for (const char* v : {"vx", "vy"})
+        if (obs[i][v]) bounded(number(obs[i][v], k + "." + v), obs[i][v], k + "." + v, -kMaxSpeed, kMaxSpeed);
       sc.obstacles.push_back(o);
     }
   }
   if (const YAML::Node agvs = root["agvs"]) {
     if (!agvs.IsSequence()) fail(agvs, "agvs", "expected a list");
+    if (agvs.size() > kMaxAgvs) fail(agvs, "agvs", std::to_string(agvs.size()) + " exceed the limit of " + std::to_string(kMaxAgvs));
     for (std::size_t i = 0; i < agvs.size(); ++i) {
       const std::string k = "agvs[" + std::to_string(i) + "]";
-      require_map(agvs[i], k);
+      require_map(agvs[i], k, {"start", "path", "speed"});
       AgvSpec a;
       if (!agvs[i]["start"]) fail(agvs[i], k + ".start", "missing");
       a.start = pose(agvs[i]["start"], k + ".start");
       if (!agvs[i]["path"]) fail(agvs[i], k + ".path", "missing");
       a.path = path_items(agvs[i]["path"], k + ".path");
-      if (agvs[i]["speed"]) a.speed = positive(agvs[i], "speed", k + ".speed");
+      if (agvs[i]["speed"]) a.speed = bounded(positive(agvs[i], "speed", k + ".speed"), agvs[i]["speed"], k + ".speed", 0.0, kMaxSpeed);
       sc.agvs.push_back(std::move(a));
     }
   }
   if (const YAML::Node seed = root["seed"]) {
-    const double v = number(seed, "seed");
-    if (v < 0 || v != std::floor(v)) fail(seed, "seed", "must be a non-negative integer");
-    sc.seed = static_cast<std::uint64_t>(v);
+    // Digits only: -1, 1e23 and 2^64 are refused, not wrapped or clamped.
+    const std::string text = seed.IsScalar() ? seed.Scalar() : "";
+    bool digits = !text.empty() && text.size() <= 20;
+    for (char c : text) digits = digits && c >= '0' && c <= '9';
+    errno = 0;
+    if (digits) sc.seed = std::strtoull(text.c_str(), nullptr, 10);
+    if (!digits || errno == ERANGE) fail(seed, "seed", "'" + text + "' is not a whole number in [0, 18446744073709551615]");
   }
-  if (root["goal_distance"]) sc.goal_distance = positive(root, "goal_distance", "goal_distance");
+  if (root["goal_distance"])
+    sc.goal_distance = bounded(positive(root, "goal_distance", "goal_distance"), root["goal_distance"], "goal_distance", 0.0, kMaxPathLength);
   if (const YAML::Node m = root["max_steps"]) {
     const double v = number(m, "max_steps");
     if (v < 1 || v > 1e7 || v != std::floor(v)) fail(m, "max_steps", "must be an integer in [1, 1e7]");
@@ -145,8 +176,17 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
   try {
     const YAML::Node root = YAML::Load(yaml_text);
     Scenario sc = parse(root);
-    if (auto dense = densify_path(sc.path, 0.05); !dense.ok())
-      return Status{StatusCode::invalid_argument, source + ": key 'path': " + dense.status().message()};
+    auto dense = densify_path(sc.path, 0.05);
+    if (!dense.ok()) return Status{dense.status().code(), source + ": key 'path': " + dense.status().message()};
+    if (auto at = first_crossing(*dense))
+      return Status{StatusCode::invalid_argument, source + ": key 'path': crosses itself near (" + config::plain(at->x) + ", " +
+                                                      config::plain(at->y) + ")"};
+    for (std::size_t i = 0; i < sc.agvs.size(); ++i) {
+      auto other = densify_path(sc.agvs[i].path, 0.05);
+      const std::string key = source + ": key 'agvs[" + std::to_string(i) + "].path': ";
+      if (!other.ok()) return Status{other.status().code(), key + other.status().message()};
+      if (first_crossing(*other)) return Status{StatusCode::invalid_argument, key + "crosses itself"};
+    }
     return sc;
   } catch (const ParseError& e) {
     return Status{StatusCode::parse_error, source + ":" + std::to_string(e.line) + ": " + e.what()};
@@ -156,6 +196,10 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
 }
 
 Result<Scenario> load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Status{StatusCode::io_error, "no scenario file '" + path + "'"};
+  if (std::filesystem::file_size(path, ec) > kMaxScenarioBytes)
+    return Status{StatusCode::out_of_range, path + ": larger than the limit of " + std::to_string(kMaxScenarioBytes) + " bytes"};
   std::ifstream in(path);
   if (!in) return Status{StatusCode::io_error, "cannot open scenario file '" + path + "'"};
   std::stringstream buf;
@@ -163,17 +207,47 @@ Result<Scenario> load_scenario(const std::string& path) {
   return parse_scenario(buf.str(), path);
 }
 
+std::optional<Vec2> first_crossing(const std::vector<Vec2>& pts) {
+  // Segments binned in 1 m cells; only segments sharing a cell are tested.
+  auto cell = [](double v) { return static_cast<std::int64_t>(std::floor(v)); };
+  auto key = [](std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xffffffff); };
+  auto cross = [](Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Vec2 a = pts[i], b = pts[i + 1];
+    for (std::int64_t cx = cell(std::min(a.x, b.x)); cx <= cell(std::max(a.x, b.x)); ++cx)
+      for (std::int64_t cy = cell(std::min(a.y, b.y)); cy <= cell(std::max(a.y, b.y)); ++cy) {
+        std::vector<std::size_t>& here = grid[key(cx, cy)];
+        for (std::size_t j : here) {
+          if (j + 1 >= i) continue;  // neighbours share an end point
+          const Vec2 c = pts[j], d = pts[j + 1];
+          // Touching counts: a path that meets itself at a shared point crosses too.
+          const double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
+          const bool boxes = std::max(std::min(a.x, b.x), std::min(c.x, d.x)) <= std::min(std::max(a.x, b.x), std::max(c.x, d.x)) &&
+                             std::max(std::min(a.y, b.y), std::min(c.y, d.y)) <= std::min(std::max(a.y, b.y), std::max(c.y, d.y));
+          if (boxes && d1 * d2 <= 0 && d3 * d4 <= 0) return a;
+        }
+        here.push_back(i);
+      }
+  }
+  return std::nullopt;
+}
+
 Result<std::vector<Vec2>> densify_path(const std::vector<PathItem>& items, double spacing) {
   if (items.empty() || !std::holds_alternative<Vec2>(items.front()))
     return Status{StatusCode::invalid_argument, "a path must start with a point"};
   std::vector<Vec2> out{std::get<Vec2>(items.front())};
-  double heading = 0.0;
+  double heading = 0.0, total = 0.0;
   bool have_heading = false;
+  // Checked before each item is densified: no path can allocate without bound.
+  auto too_long = [&](double len) { return (total += len) > kMaxPathLength; };
+  const Status long_path{StatusCode::out_of_range, "longer than the limit of " + config::plain(kMaxPathLength) + " m"};
   for (std::size_t i = 1; i < items.size(); ++i) {
     const Vec2 from = out.back();
     if (const Vec2* p = std::get_if<Vec2>(&items[i])) {
       const double len = norm(*p - from);
       if (len < 1e-9) return Status{StatusCode::invalid_argument, "item " + std::to_string(i) + " repeats the previous point"};
+      if (too_long(len)) return long_path;
       const int steps = std::max(1, static_cast<int>(std::ceil(len / spacing)));
       for (int j = 1; j <= steps; ++j) out.push_back(from + (static_cast<double>(j) / steps) * (*p - from));
       heading = std::atan2(p->y - from.y, p->x - from.x);
@@ -182,6 +256,7 @@ Result<std::vector<Vec2>> densify_path(const std::vector<PathItem>& items, doubl
       if (!have_heading && i == 1)
         return Status{StatusCode::invalid_argument, "item 1: an arc needs a segment before it to continue from"};
       const double sweep = arc.angle_deg * M_PI / 180.0;
+      if (too_long(std::abs(sweep) * arc.radius)) return long_path;
       const double side = sweep > 0 ? 1.0 : -1.0;  // left turn: centre on the left
       const Vec2 center = from + (side * arc.radius) * Vec2{-std::sin(heading), std::cos(heading)};
       const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(sweep) * arc.radius / spacing)));

@@ -3,6 +3,7 @@
 // the other AGVs of one episode. Loaded from YAML (see trainer/scenarios/ for
 // the format, documented in README.md) or drawn by random_scenario.hpp.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -33,6 +34,18 @@ struct AgvSpec {
   double speed = 0.5;
 };
 
+// Limits a scenario file must keep (refused at parse time, naming the key):
+// nothing in a file can make the simulator allocate without bound.
+inline constexpr double kMaxCoordinate = 10000.0;     // |x|, |y| [m], and arc radii
+inline constexpr double kMaxPathLength = 5000.0;      // the global path and goal_distance [m]
+inline constexpr double kMaxAisleWidth = 50.0;        // [m]
+inline constexpr double kMaxObstacleRadius = 50.0;    // [m]
+inline constexpr double kMaxSpeed = 10.0;             // obstacles and other AGVs [m/s]
+inline constexpr std::size_t kMaxObstacles = 1000;
+inline constexpr std::size_t kMaxAgvs = 16;
+inline constexpr std::size_t kMaxPathItems = 10000;
+inline constexpr std::uintmax_t kMaxScenarioBytes = 4u << 20;
+
 struct Scenario {
   std::string name = "unnamed";
   double aisle_width = 2.0;
@@ -52,7 +65,10 @@ struct Scenario {
 Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string& source = "<string>");
 Result<Scenario> load_scenario(const std::string& path);
 
-// Dense polyline of a path (spacing <= `spacing` metres along lines and arcs).
+// Dense polyline of a path (spacing <= `spacing` metres along lines and arcs);
+// refused beyond kMaxPathLength.
 Result<std::vector<Vec2>> densify_path(const std::vector<PathItem>& items, double spacing);
+// Where a polyline crosses itself (non-neighbouring segments), if it does.
+std::optional<Vec2> first_crossing(const std::vector<Vec2>& points);
 
 }  // namespace agv::sim
