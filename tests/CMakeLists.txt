@@ -69,6 +69,7 @@ if(AGV_BUILD_TRAINER)
   add_executable(agv_learn_tests
     learn/mlp_test.cpp
     learn/replay_buffer_test.cpp
+    learn/checkpoint_test.cpp
     service/training_service_test.cpp
     eval/evaluation_test.cpp
   )
@@ -78,10 +79,17 @@ if(AGV_BUILD_TRAINER)
 
   # The command line, as users call it: runs the real `agv` binary.
   find_package(nlohmann_json REQUIRED)
-  add_executable(agv_cli_tests cli/agv_cli_test.cpp)
-  target_link_libraries(agv_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-  target_compile_definitions(agv_cli_tests PRIVATE AGV_BIN="$<TARGET_FILE:agv>"
-                             AGV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}" AGV_TEST_SRC="${CMAKE_CURRENT_SOURCE_DIR}")
-  add_dependencies(agv_cli_tests agv)
-  gtest_discover_tests(agv_cli_tests)
+  # The hostile-input suite: bad configs, scenarios, checkpoints, keys and
+  # arguments, each with its exit code and message.
+  foreach(suite agv_cli_tests:cli/agv_cli_test.cpp agv_hostile_tests:cli/hostile_input_test.cpp)
+    string(REPLACE ":" ";" pair ${suite})
+    list(GET pair 0 name)
+    list(GET pair 1 source)
+    add_executable(${name} ${source} cli/run_agv.cpp)
+    target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_compile_definitions(${name} PRIVATE AGV_BIN="$<TARGET_FILE:agv>"
+                               AGV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}" AGV_TEST_SRC="${CMAKE_CURRENT_SOURCE_DIR}")
+    add_dependencies(${name} agv)
+    gtest_discover_tests(${name} PROPERTIES TIMEOUT 120)
+  endforeach()
 endif()

@@ -88,7 +88,7 @@ agv_folder(agv_export export
 agv_folder(agv_viz viz
   SOURCES viz/scene_png.cpp viz/plot_png.cpp viz/training_reward.cpp
   PUBLIC agv_eval opencv_core
-  PRIVATE agv_sim opencv_imgproc opencv_imgcodecs)
+  PRIVATE agv_files agv_sim opencv_imgproc opencv_imgcodecs)
 
 # Learning algorithms only: MLP, Adam, replay, DDPG/TD3, collector, checkpoints.
 agv_folder(agv_learn learn

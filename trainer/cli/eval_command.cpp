@@ -3,18 +3,19 @@
 // for single-scenario suites.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
 #include "cli/errors.hpp"
-#include "files/data_dir.hpp"
 #include "cli/json_out.hpp"
 #include "cli/scenario_arg.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/suites.hpp"
+#include "files/atomic_file.hpp"
+#include "files/data_dir.hpp"
 #include "viz/scene_png.hpp"
 
 namespace agv::cli {
@@ -134,8 +135,7 @@ int run_eval(const EvalArgs& a) {
     if (Status s = viz::write_png(a.png, img); !s.ok()) return fail(s);
   }
   if (!a.csv.empty()) {
-    std::ofstream csv(a.csv);
-    if (!csv) return fail({StatusCode::io_error, "cannot write '" + a.csv + "'"});
+    std::ostringstream csv;
     csv << "suite,planner,episodes";
     for (const char* c : kColumns) csv << "," << c;
     csv << "\n";
@@ -144,6 +144,7 @@ int run_eval(const EvalArgs& a) {
       for (const char* c : kColumns) csv << "," << j[c].get<double>();
       csv << "\n";
     }
+    if (Status s = files::write_file_atomic(a.csv, csv.str()); !s.ok()) return fail(s);
   }
   if (a.json) {
     if (rows.size() == 1) {

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "config/yaml_section.hpp"
@@ -20,12 +22,24 @@ std::string TrainConfig::describe() const {
   return o.str();
 }
 
-// Every key, its bounds and its meaning: trainer/configs/default.yaml.
 Result<TrainConfig> load_train_config(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Status{StatusCode::io_error, "cannot read config '" + path + "' (not a file)"};
+  if (std::filesystem::file_size(path, ec) > kMaxConfigBytes)
+    return Status{StatusCode::out_of_range, path + ": larger than the limit of " + std::to_string(kMaxConfigBytes) + " bytes"};
+  std::ifstream in(path);
+  if (!in) return Status{StatusCode::io_error, "cannot read config '" + path + "'"};
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_train_config(text.str(), path);
+}
+
+// Every key, its bounds and its meaning: trainer/configs/default.yaml.
+Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::string& path) {
   TrainConfig c;
   c.source = path;
   try {
-    const YAML::Node root = YAML::LoadFile(path);
+    const YAML::Node root = YAML::Load(yaml_text);
     const config::Section top(root, "", path, {"seed", "algo", "env", "learner", "noise", "run"});
     top.seed("seed", c.seed);
     std::string algo = "td3";
@@ -78,8 +92,6 @@ Result<TrainConfig> load_train_config(const std::string& path) {
       r.integer("eval_episodes", c.eval_episodes, 0, 100000);
       r.integer("sync_every", c.sync_every, 1, 1000000000);
     }
-  } catch (const YAML::BadFile&) {
-    return Status{StatusCode::io_error, "cannot read config '" + path + "'"};
   } catch (const YAML::Exception& e) {
     return Status{StatusCode::parse_error, path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
   } catch (const config::ConfigError& e) {

@@ -36,6 +36,10 @@ struct TrainConfig {
   std::string describe() const;  // canonical text: checkpoints refuse another config
 };
 
+inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
+
+// Errors are one line: "FILE:LINE: key 'learner.gamma': 1.5 is outside [0, 0.9999]".
 Result<TrainConfig> load_train_config(const std::string& path);
+Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::string& source = "<string>");
 
 }  // namespace agv::learn

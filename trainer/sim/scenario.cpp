@@ -197,7 +197,8 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
 
 Result<Scenario> load_scenario(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return Status{StatusCode::io_error, "no scenario file '" + path + "'"};
+  if (!std::filesystem::exists(path, ec)) return Status{StatusCode::io_error, "no scenario file '" + path + "'"};
+  if (!std::filesystem::is_regular_file(path, ec)) return Status{StatusCode::io_error, "'" + path + "' is not a regular file"};
   if (std::filesystem::file_size(path, ec) > kMaxScenarioBytes)
     return Status{StatusCode::out_of_range, path + ": larger than the limit of " + std::to_string(kMaxScenarioBytes) + " bytes"};
   std::ifstream in(path);

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "files/atomic_file.hpp"
 #include "sim/kinematics.hpp"
 
 namespace agv::viz {
@@ -124,12 +125,13 @@ cv::Mat render_scene(const sim::Environment& env, const std::vector<TrajectoryLa
 }
 
 Status write_png(const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> png;
   try {
-    if (!cv::imwrite(path, image)) return {StatusCode::io_error, "cannot write PNG '" + path + "'"};
+    if (!cv::imencode(".png", image, png)) return {StatusCode::io_error, "cannot encode PNG '" + path + "'"};
   } catch (const cv::Exception& e) {
-    return {StatusCode::io_error, "cannot write PNG '" + path + "': " + e.what()};
+    return {StatusCode::io_error, "cannot encode PNG '" + path + "': " + e.what()};
   }
-  return Status::Ok();
+  return files::write_file_atomic(path, {reinterpret_cast<const char*>(png.data()), png.size()});
 }
 
 }  // namespace agv::viz
