@@ -56,6 +56,7 @@ endif()
 if(AGV_BUILD_TRAINER)
   add_executable(agv_sim_tests
     sim/scenario_test.cpp
+    sim/obstacle_motion_test.cpp
     sim/path_smoother_test.cpp
     sim/kinematics_test.cpp
     sim/laser_scanner_test.cpp

@@ -24,6 +24,23 @@ TEST(Suites, NarrowPassageLeavesHalfAMetre) {
   }
 }
 
+TEST(Suites, CrossingPeopleMeetTheAgvAndAttributionSeparatesTheirContacts) {
+  auto crossing = make_suite("crossing", 60, 1);
+  ASSERT_TRUE(crossing.ok());
+  for (const auto& sc : *crossing) {
+    int people = 0;
+    for (const auto& o : sc.obstacles) people += !o.motion.waypoints.empty();
+    EXPECT_EQ(people, 1);
+  }
+  // They cross where the AGV goes: one driving blindly straight meets some of them.
+  auto blind = evaluate([] { return Result<std::unique_ptr<policies::Policy>>(policies::make_straight_policy(0.5)); }, *crossing);
+  ASSERT_TRUE(blind.ok());
+  EXPECT_GT(blind->collision_rate, 0.1);
+  auto rule = evaluate(*planner_factory("tentacle-rule", nullptr), *crossing);
+  ASSERT_TRUE(rule.ok());
+  EXPECT_LE(rule->at_fault_collision_rate, rule->collision_rate);
+}
+
 TEST(Suites, NamedSuitesAndErrors) {
   auto paper = make_suite("paper-turn", 500, 1);
   ASSERT_TRUE(paper.ok());
@@ -33,7 +50,7 @@ TEST(Suites, NamedSuitesAndErrors) {
   int moving = 0;
   for (const auto& sc : *dynamic) {
     EXPECT_EQ(sc.agvs.size(), 1u);
-    for (const auto& o : sc.obstacles) moving += o.velocity.x != 0 || o.velocity.y != 0;
+    for (const auto& o : sc.obstacles) moving += o.motion.moves();
   }
   EXPECT_GT(moving, 5);
   auto dense = make_suite("density-2", 20, 1);

@@ -43,7 +43,7 @@ TEST(RandomScenario, SameSeedSameScenario) {
   ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
   for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
     EXPECT_EQ(a.obstacles[i].position.x, b.obstacles[i].position.x);
-    EXPECT_EQ(a.obstacles[i].velocity.x, b.obstacles[i].velocity.x);
+    EXPECT_EQ(a.obstacles[i].motion.velocity.x, b.obstacles[i].motion.velocity.x);
   }
   EXPECT_EQ(a.start.theta, b.start.theta);
 }

@@ -65,7 +65,7 @@ max_steps: 400
   EXPECT_EQ(s->seed, 17u);
   EXPECT_EQ(s->max_steps, 400);
   EXPECT_EQ(s->goal_distance, 6.0);
-  EXPECT_EQ(s->obstacles[0].velocity.x, -0.2);
+  EXPECT_EQ(s->obstacles[0].motion.velocity.x, -0.2);
   ASSERT_EQ(s->agvs.size(), 1u);
   EXPECT_EQ(s->agvs[0].speed, 0.3);
   EXPECT_NEAR(s->start.theta, 0.1, 1e-12);

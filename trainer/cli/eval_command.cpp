@@ -38,6 +38,7 @@ nlohmann::json summary_json(const eval::EvalSummary& s) {
           {"success_rate", s.success_rate},
           {"collision_rate", s.collision_rate},
           {"static_collision_rate", s.static_collision_rate},
+          {"at_fault_collision_rate", s.at_fault_collision_rate},
           {"edge_rate", s.edge_rate},
           {"timeout_rate", s.timeout_rate},
           {"mean_time_to_completion_s", json_number(s.mean_time_s)},
@@ -55,14 +56,14 @@ nlohmann::json summary_json(const eval::EvalSummary& s) {
           {"decision_p99_us", s.decision_p99_us}};
 }
 
-const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
+const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_rate", "at_fault_collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
                           "mean_path_length_ratio", "mean_max_lateral_m", "mean_rms_lateral_m", "mean_min_clearance_m",
                           "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us"};
 
 void print_markdown(const std::string& suite, const std::vector<std::pair<std::string, nlohmann::json>>& rows) {
   std::printf("suite %s, %d episodes per planner\n\n", suite.c_str(), rows.empty() ? 0 : rows[0].second["episodes"].get<int>());
-  std::printf("| planner | success | collision | of which static | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| planner | success | collision | of which static | of which at fault | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [name, j] : rows) {
     std::printf("| %s |", name.c_str());
     for (const char* c : kColumns) {
@@ -171,7 +172,7 @@ Runner add_eval_command(CLI::App& app) {
   sub->add_option("--model", args->model, "ONNX actor for drl (default: the shipped models/agv_actor.onnx)");
   sub->add_option("--planner", args->planner, "drl | drl+shield | tentacle-rule | apf | all")
       ->check(CLI::IsMember({"drl", "drl+shield", "tentacle-rule", "apf", "all"}));
-  sub->add_option("--suite", args->suite, "paper-straight | paper-turn | random-static | random-dynamic | narrow-passage | density-N | FILE");
+  sub->add_option("--suite", args->suite, "paper-straight | paper-turn | random-static | random-dynamic | crossing | narrow-passage | density-N | FILE");
   sub->add_option("--scenario", args->scenario, "Scenario file, shipped name, or 'random' (when no --suite)");
   sub->add_option("--episodes", args->episodes, "Scenarios of a random suite (default 500; 200 for --scenario random)")
       ->check(CLI::Range(1, 1000000));

@@ -9,7 +9,8 @@ nlohmann::json to_json(const sim::RewardTerms& r) {
 nlohmann::json to_json(const eval::EpisodeRecord& rec, bool with_trajectory) {
   nlohmann::json j;
   j["outcome"] = sim::to_string(rec.outcome);
-  if (rec.contact) j["collision"] = {{"with", rec.contact->with}, {"x", rec.contact->at.x}, {"y", rec.contact->at.y}};
+  if (rec.contact)
+    j["collision"] = {{"with", rec.contact->with}, {"x", rec.contact->at.x}, {"y", rec.contact->at.y}, {"ego_at_fault", rec.contact->ego_at_fault}};
   j["steps"] = rec.steps;
   if (with_trajectory) {
     nlohmann::json traj = nlohmann::json::array();

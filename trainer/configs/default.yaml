@@ -11,8 +11,10 @@ env:
   obstacles_min: 1
   obstacles_max: 3
   curve_probability: 0.5 # half the aisles have an arc, so the policy also learns to turn
-  moving_probability: 0.0
-  other_agvs: 0
+  moving_probability: 0.0  # chance that each obstacle moves (constant velocity along the aisle, <= 0.2 m/s)
+  other_agvs: 0            # oncoming AGVs (path followers)
+  crossing_probability: 0.0  # chance of a person crossing the aisle ahead (0.8-1.3 m/s)
+  cart_probability: 0.0      # chance of a slow cart ahead, along the aisle
 
 learner:
   actor_hidden: [128, 128]

@@ -32,8 +32,8 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
     sum2 += lateral * lateral;
     if (i > 0) m.path_length += norm(p.position() - rec.trajectory[i - 1].position());
     for (const sim::MovingCircle& o : obstacles) {
-      // Obstacles move with constant velocity: where they were at step i.
-      const Vec2 c = to_body(p, o.circle.center + (dt * static_cast<double>(i)) * o.velocity);
+      // Where the obstacle was at step i.
+      const Vec2 c = to_body(p, o.motion.position_at(o.start, dt * static_cast<double>(i)));
       const double dx = std::max({body.x_min - c.x, 0.0, c.x - body.x_max});
       const double dy = std::max({body.y_min - c.y, 0.0, c.y - body.y_max});
       m.min_clearance = std::min(m.min_clearance, std::hypot(dx, dy) - o.circle.radius);
@@ -46,8 +46,9 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
   if (rec.outcome == sim::Outcome::success) m.time_s = dt * rec.steps;
   if (rec.contact && rec.contact->kind == sim::Contact::Kind::obstacle) {
     const auto i = static_cast<std::size_t>(rec.contact->index);
-    m.static_collision = i < obstacles.size() && obstacles[i].velocity.x == 0.0 && obstacles[i].velocity.y == 0.0;
+    m.static_collision = i < obstacles.size() && !obstacles[i].motion.moves();
   }
+  m.at_fault_collision = rec.outcome == sim::Outcome::collision && rec.contact && rec.contact->ego_at_fault;
   double jerk2 = 0.0;
   for (std::size_t i = 1; i < rec.commands.size(); ++i) {
     const policies::Command &a = rec.commands[i - 1], &b = rec.commands[i];
@@ -100,6 +101,7 @@ EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<d
     s.edge_rate += e.outcome == sim::Outcome::edge;
     s.timeout_rate += e.outcome == sim::Outcome::timeout;
     s.static_collision_rate += e.static_collision;
+    s.at_fault_collision_rate += e.at_fault_collision;
     s.mean_max_lateral += e.max_lateral;
     s.mean_rms_lateral += e.rms_lateral;
     s.mean_min_clearance += e.min_clearance;
@@ -107,7 +109,7 @@ EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<d
     s.mean_steps += e.steps;
     s.mean_reward += e.reward;
   }
-  for (double* v : {&s.success_rate, &s.collision_rate, &s.static_collision_rate, &s.edge_rate, &s.timeout_rate, &s.mean_max_lateral, &s.mean_rms_lateral,
+  for (double* v : {&s.success_rate, &s.collision_rate, &s.static_collision_rate, &s.at_fault_collision_rate, &s.edge_rate, &s.timeout_rate, &s.mean_max_lateral, &s.mean_rms_lateral,
                     &s.mean_min_clearance, &s.mean_path_length, &s.mean_steps, &s.mean_reward})
     *v /= n;
   s.mean_time_s = finite_mean(episodes, &EpisodeMetrics::time_s);

@@ -37,6 +37,7 @@ struct EpisodeMetrics {
   double rms_jerk = 0.0;        // RMS of d(v^2 kappa)/dt, lateral jerk [m/s^3]
   double return_distance = NAN; // [m] driven after passing the last obstacle until within 5 cm of the path
   bool static_collision = false; // the contact was with an obstacle that does not move
+  bool at_fault_collision = false;  // a collision the ego caused (not hit while standing or moving away)
   double reward = 0.0;
 };
 
@@ -46,6 +47,7 @@ struct EvalSummary {
   int episodes = 0;
   double success_rate = 0, collision_rate = 0, edge_rate = 0, timeout_rate = 0;
   double static_collision_rate = 0;  // the part of collision_rate against static obstacles
+  double at_fault_collision_rate = 0;  // the part of collision_rate the ego caused
   double mean_max_lateral = 0, mean_rms_lateral = 0, mean_min_clearance = 0, mean_path_length = 0, mean_steps = 0;
   double mean_reward = 0;
   double mean_time_s = NAN, mean_path_ratio = NAN, mean_curvature_change = 0, mean_rms_jerk = 0, mean_return_distance = NAN;

@@ -31,7 +31,7 @@ sim::Scenario narrow(std::uint64_t seed) {
 }  // namespace
 
 std::vector<std::string> suite_names() {
-  return {"paper-straight", "paper-turn", "random-static", "random-dynamic", "narrow-passage"};
+  return {"paper-straight", "paper-turn", "random-static", "random-dynamic", "crossing", "narrow-passage"};
 }
 
 Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count, std::uint64_t seed) {
@@ -45,6 +45,10 @@ Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count
   if (name == "random-dynamic") {
     rc.moving_probability = 0.5;
     rc.other_agvs = 1;
+    return evaluation_scenarios(rc, count, seed);
+  }
+  if (name == "crossing") {  // random-static with a person crossing ahead in every scene
+    rc.crossing_probability = 1.0;
     return evaluation_scenarios(rc, count, seed);
   }
   if (name == "narrow-passage") {

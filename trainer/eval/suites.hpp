@@ -4,6 +4,7 @@
 //   paper-straight, paper-turn   the paper's section-4 scenarios (1 each)
 //   random-static                Table-2 aisles, 1-3 static obstacles
 //   random-dynamic               as above, half the obstacles moving (<= 0.2 m/s) and an oncoming AGV
+//   crossing                     random-static with a person crossing the aisle ahead (0.8-1.3 m/s)
 //   narrow-passage               one obstacle leaving a gap of 0.50-0.60 m beside it for the 0.4 m AGV
 //   density-N                    straight aisles with exactly N obstacles (for the density figure)
 // A FILE argument is one scenario file.

@@ -47,13 +47,16 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     c.learner.td3 = algo == "td3";
     if (top.has("env")) {
       const config::Section e(top.child("env"), "env", path,
-                              {"envs_per_worker", "obstacles_min", "obstacles_max", "curve_probability", "moving_probability", "other_agvs"});
+                              {"envs_per_worker", "obstacles_min", "obstacles_max", "curve_probability", "moving_probability", "other_agvs",
+                               "crossing_probability", "cart_probability"});
       e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
       e.integer("obstacles_min", c.scenarios.obstacles_min, 0, 32);
       e.integer("obstacles_max", c.scenarios.obstacles_max, 0, 32);
       e.number("curve_probability", c.scenarios.curve_probability, 0.0, 1.0);
       e.number("moving_probability", c.scenarios.moving_probability, 0.0, 1.0);
       e.integer("other_agvs", c.scenarios.other_agvs, 0, 8);
+      e.number("crossing_probability", c.scenarios.crossing_probability, 0.0, 1.0);
+      e.number("cart_probability", c.scenarios.cart_probability, 0.0, 1.0);
       if (c.scenarios.obstacles_max < c.scenarios.obstacles_min)
         e.fail(e.child("obstacles_max"), "env.obstacles_max", "is below env.obstacles_min");
     }

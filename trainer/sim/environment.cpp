@@ -48,7 +48,7 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
     if (!p.ok()) return Status{p.status().code(), "agv path: " + p.status().message()};
     env.agvs_.push_back({a.start, std::move(p).value(), a.speed});
   }
-  for (const ObstacleSpec& o : sc.obstacles) env.obstacles_.push_back({{o.position, o.radius}, o.velocity});
+  for (const ObstacleSpec& o : sc.obstacles) env.obstacles_.push_back({{o.position, o.radius}, o.motion, o.position});
 
   if (!std::isfinite(sc.start.x) || !std::isfinite(sc.start.y) || !std::isfinite(sc.start.theta))
     return Status{StatusCode::invalid_argument, "start pose is not finite"};
@@ -85,7 +85,14 @@ void Environment::gather_geometry() {
 }
 
 void Environment::move_others() {
-  for (MovingCircle& m : obstacles_) m.circle.center = m.circle.center + cfg_.dt * m.velocity;
+  const double t = cfg_.dt * static_cast<double>(steps_ + 1);  // the time this step ends at
+  for (MovingCircle& m : obstacles_) {
+    if (m.motion.waypoints.empty()) {
+      if (t > m.motion.start_time) m.circle.center = m.circle.center + cfg_.dt * m.motion.velocity;
+    } else {
+      m.circle.center = m.motion.position_at(m.start, t);
+    }
+  }
   for (OtherAgv& a : agvs_) {
     const PathProjection proj = a.path.project(a.pose.position());
     if (proj.s >= a.path.length()) continue;  // parked at its path end
@@ -155,19 +162,24 @@ StepResult Environment::step(double curvature, double speed) {
   r.reward.tangent = w.w_tangent * (p1.s - p0.s) / full_step;
   r.reward.normal = -w.w_normal * (std::abs(p1.lateral) - std::abs(p0.lateral)) / full_step;
 
-  auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with) {
+  // Attribution: standing still, or moving away from what it met, the ego
+  // was hit; otherwise it hit (edges and static obstacles never move).
+  const Vec2 moved = pose_.position() - before.position();
+  auto at_fault = [&](Vec2 other) { return speed > 0.0 && dot(moved, other - before.position()) > 0.0; };
+  auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with, bool fault) {
     outcome_ = o;
-    contact_ = Contact{kind, index, std::move(with), pose_.position()};
+    contact_ = Contact{kind, index, std::move(with), pose_.position(), fault};
     r.reward.collision = w.collision;
   };
   for (std::size_t i = 0; i < circles_.size() && outcome_ == Outcome::running; ++i)
     if (overlaps(cfg_.body, pose_, circles_[i]))
-      contact(Outcome::collision, Contact::Kind::obstacle, static_cast<int>(i), "obstacle " + std::to_string(i));
+      contact(Outcome::collision, Contact::Kind::obstacle, static_cast<int>(i), "obstacle " + std::to_string(i),
+              !obstacles_[i].motion.moves() || at_fault(circles_[i].center));
   for (std::size_t i = 0; i < agvs_.size() && outcome_ == Outcome::running; ++i)
     if (overlaps(cfg_.body, pose_, cfg_.body, agvs_[i].pose))
-      contact(Outcome::collision, Contact::Kind::agv, static_cast<int>(i), "agv " + std::to_string(i));
+      contact(Outcome::collision, Contact::Kind::agv, static_cast<int>(i), "agv " + std::to_string(i), at_fault(agvs_[i].pose.position()));
   for (std::size_t i = 0; i < path_.edges().size() && outcome_ == Outcome::running; ++i)
-    if (overlaps(cfg_.body, pose_, path_.edges()[i])) contact(Outcome::edge, Contact::Kind::edge, -1, "edge");
+    if (overlaps(cfg_.body, pose_, path_.edges()[i])) contact(Outcome::edge, Contact::Kind::edge, -1, "edge", true);
 
   if (outcome_ == Outcome::running && completed(before)) outcome_ = Outcome::success;
   if (outcome_ == Outcome::running && steps_ >= max_steps_) outcome_ = Outcome::timeout;

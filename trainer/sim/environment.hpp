@@ -49,6 +49,9 @@ struct Contact {
   int index = -1;    // which obstacle or AGV (-1 for an edge)
   std::string with;  // the same, for people: "obstacle 0", "agv 1", "edge"
   Vec2 at;           // the AGV centre at the first contact
+  // The ego's doing, unless it stood still or was moving away from what hit
+  // it (a person walking into a waiting AGV is not the AGV's collision).
+  bool ego_at_fault = true;
 };
 
 struct StepResult {
@@ -57,10 +60,11 @@ struct StepResult {
   ZoneClass zone = ZoneClass::clear;  // eq. (4) class of the chosen tentacle
 };
 
-// A moving round obstacle.
+// A round obstacle, where it is now and how it moves.
 struct MovingCircle {
   Circle circle;
-  Vec2 velocity;
+  ObstacleMotion motion;
+  Vec2 start;  // where it was at the episode's start
 };
 
 // Another AGV: follows its own path by pure pursuit, a dynamic obstacle.

@@ -13,6 +13,9 @@ Status RandomScenarioConfig::validate() const {
     return {StatusCode::invalid_argument, "need aisle_width > 0, goal_distance > 2 and aisle_length > goal_distance + 2"};
   if (!(obstacle_radius > 0) || obstacles_min < 0 || obstacles_max < obstacles_min || obstacles_max > 32)
     return {StatusCode::invalid_argument, "need obstacle_radius > 0 and 0 <= obstacles_min <= obstacles_max <= 32"};
+  if (!(crossing_probability >= 0 && crossing_probability <= 1) || !(cart_probability >= 0 && cart_probability <= 1) ||
+      !(moving_probability >= 0 && moving_probability <= 1) || !(curve_probability >= 0 && curve_probability <= 1))
+    return {StatusCode::invalid_argument, "probabilities must lie in [0, 1]"};
   const double widest = 0.5 * aisle_width + obstacle_radius;  // gap beside an obstacle on the wall
   if (!(min_gap > 0) || min_gap >= widest)
     return {StatusCode::invalid_argument, "min_gap must be positive and leave room for obstacles"};
@@ -84,9 +87,37 @@ Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
     o.radius = r;
     if (rng.bernoulli(cfg.moving_probability)) {
       const double speed = rng.uniform(-cfg.max_obstacle_speed, cfg.max_obstacle_speed);
-      o.velocity = speed * t;
+      o.motion.velocity = speed * t;
     }
     sc.obstacles.push_back(o);
+  }
+
+  // A person crossing: from beyond one wall (hidden by it until stepping
+  // in) straight across to beyond the other, somewhere ahead, at a time that
+  // makes meeting the AGV likely.
+  if (rng.bernoulli(cfg.crossing_probability)) {
+    const double s = rng.uniform(s0 + 2.0, s0 + cfg.goal_distance);
+    const double side = rng.bernoulli(0.5) ? 1.0 : -1.0;
+    const Vec2 c = gp.point_at(s), n = left_normal(gp.tangent_at(s));
+    ObstacleSpec person;
+    person.radius = 0.3;
+    person.position = c + (side * (half + 0.4)) * n;
+    person.motion.waypoints = {c - (side * (half + 0.4)) * n};
+    person.motion.speed = rng.uniform(0.8, 1.3);
+    person.motion.start_time = std::max(0.0, (s - s0) / 0.5 - (half + 0.4) / person.motion.speed + rng.uniform(-2.0, 2.0));
+    sc.obstacles.push_back(person);
+  }
+  // A cart ahead, slower than the AGV, along the aisle on one side.
+  if (rng.bernoulli(cfg.cart_probability)) {
+    const double s = rng.uniform(s0 + 1.5, s0 + 0.5 * cfg.goal_distance);
+    const double lateral = (rng.bernoulli(0.5) ? 1.0 : -1.0) * rng.uniform(0.2, std::max(0.2, half - 0.5));
+    ObstacleSpec cart;
+    cart.radius = 0.4;
+    cart.position = gp.point_at(s) + lateral * left_normal(gp.tangent_at(s));
+    const double s_end = std::min(gp.length(), s + 8.0);
+    cart.motion.waypoints = {gp.point_at(s_end) + lateral * left_normal(gp.tangent_at(s_end))};
+    cart.motion.speed = rng.uniform(0.15, 0.3);
+    sc.obstacles.push_back(cart);
   }
 
   // Oncoming AGVs: start beyond the goal on the left half and drive back

@@ -22,6 +22,9 @@ struct RandomScenarioConfig {
   double max_obstacle_speed = 0.2;  // [m/s]
   int other_agvs = 0;               // oncoming AGVs on the other side of the aisle
   double other_agv_speed = 0.3;
+  // People and carts (waypoint obstacles, sim/obstacle_motion.hpp):
+  double crossing_probability = 0.0;  // a person (r 0.3 m, 0.8-1.3 m/s) crossing the aisle ahead, from a random side
+  double cart_probability = 0.0;      // a cart (r 0.4 m, 0.15-0.3 m/s) ahead, driving along the aisle the same way
 
   Status validate() const;
 };

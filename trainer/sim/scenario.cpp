@@ -76,6 +76,30 @@ void require_map(const YAML::Node& node, const std::string& key, std::initialize
 }
 
 
+// vx/vy (constant velocity) or path + speed (waypoints), and when it starts.
+ObstacleMotion motion(const YAML::Node& o, const std::string& k) {
+  ObstacleMotion m;
+  const bool velocity = o["vx"] || o["vy"];
+  if (velocity && o["path"]) fail(o["path"], k + ".path", "give vx/vy or path, not both");
+  for (const char* v : {"vx", "vy"})
+    if (o[v]) bounded(number(o[v], k + "." + v), o[v], k + "." + v, -kMaxSpeed, kMaxSpeed);
+  m.velocity = {number_or(o, "vx", k + ".vx", 0.0), number_or(o, "vy", k + ".vy", 0.0)};
+  if (const YAML::Node p = o["path"]) {
+    if (!p.IsSequence() || p.size() < 1 || p.size() > kMaxPathItems)
+      fail(p, k + ".path", "expected a list of 1 to " + std::to_string(kMaxPathItems) + " waypoints [x, y]");
+    for (std::size_t j = 0; j < p.size(); ++j) m.waypoints.push_back(point(p[j], k + ".path[" + std::to_string(j) + "]"));
+    if (!o["speed"]) fail(o, k + ".speed", "missing (a path needs a speed)");
+    m.speed = bounded(positive(o, "speed", k + ".speed"), o["speed"], k + ".speed", 0.0, kMaxSpeed);
+  } else if (o["speed"] || o["loop"]) {
+    fail(o["speed"] ? o["speed"] : o["loop"], k + (o["speed"] ? ".speed" : ".loop"), "goes with a path");
+  }
+  if (o["start_time"]) m.start_time = bounded(number(o["start_time"], k + ".start_time"), o["start_time"], k + ".start_time", 0.0, kMaxStartTime);
+  if (const YAML::Node l = o["loop"]) {
+    if (!l.IsScalar() || !YAML::convert<bool>::decode(l, m.loop)) fail(l, k + ".loop", "expected true or false");
+  }
+  return m;
+}
+
 Pose2 pose(const YAML::Node& node, const std::string& key) {
   require_map(node, key, {"x", "y", "theta"});
   const double theta = number_or(node, "theta", key + ".theta", 0.0);
@@ -126,13 +150,11 @@ Scenario parse(const YAML::Node& root) {
     if (obs.size() > kMaxObstacles) fail(obs, "obstacles", std::to_string(obs.size()) + " exceed the limit of " + std::to_string(kMaxObstacles));
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const std::string k = "obstacles[" + std::to_string(i) + "]";
-      require_map(obs[i], k, {"x", "y", "r", "vx", "vy"});
+      require_map(obs[i], k, {"x", "y", "r", "vx", "vy", "path", "speed", "start_time", "loop"});
       ObstacleSpec o;
       o.position = {coordinate(obs[i], "x", k + ".x"), coordinate(obs[i], "y", k + ".y")};
       o.radius = bounded(positive(obs[i], "r", k + ".r"), obs[i]["r"], k + ".r", 0.0, kMaxObstacleRadius);
-      o.velocity = {number_or(obs[i], "vx", k + ".vx", 0.0), number_or(obs[i], "vy", k + ".vy", 0.0)};
-      for (const char* v : {"vx", "vy"})
-        if (obs[i][v]) bounded(number(obs[i][v], k + "." + v), obs[i][v], k + "." + v, -kMaxSpeed, kMaxSpeed);
+      o.motion = motion(obs[i], k);
       sc.obstacles.push_back(o);
     }
   }

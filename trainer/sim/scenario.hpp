@@ -10,6 +10,7 @@
 
 #include "agv/status.hpp"
 #include "agv/vec2.hpp"
+#include "sim/obstacle_motion.hpp"
 
 namespace agv::sim {
 
@@ -22,9 +23,9 @@ struct PathArc {
 using PathItem = std::variant<Vec2, PathArc>;
 
 struct ObstacleSpec {
-  Vec2 position;
+  Vec2 position;  // where it is at the start
   double radius = 0.5;
-  Vec2 velocity;  // [m/s]; zero for a static obstacle
+  ObstacleMotion motion;  // none: a static obstacle
 };
 
 // Another AGV in the aisle: a dynamic obstacle that drives its own path.
@@ -43,7 +44,8 @@ inline constexpr double kMaxObstacleRadius = 50.0;    // [m]
 inline constexpr double kMaxSpeed = 10.0;             // obstacles and other AGVs [m/s]
 inline constexpr std::size_t kMaxObstacles = 1000;
 inline constexpr std::size_t kMaxAgvs = 16;
-inline constexpr std::size_t kMaxPathItems = 10000;
+inline constexpr std::size_t kMaxPathItems = 10000;   // also waypoints of one obstacle
+inline constexpr double kMaxStartTime = 100000.0;     // an obstacle's start_time [s]
 inline constexpr std::uintmax_t kMaxScenarioBytes = 4u << 20;
 
 struct Scenario {

@@ -82,8 +82,15 @@ cv::Mat render_scene(const sim::Environment& env, const std::vector<TrajectoryLa
   // Obstacles and other AGVs at their start.
   for (const auto& o : env.obstacles()) {
     cv::circle(img, f(o.circle.center), static_cast<int>(o.circle.radius * ppm), {120, 120, 120}, cv::FILLED, cv::LINE_AA);
-    if (o.velocity.x != 0 || o.velocity.y != 0)
-      cv::arrowedLine(img, f(o.circle.center), f(o.circle.center + 2.0 * o.velocity), {0, 0, 0}, 2, cv::LINE_AA);
+    const sim::ObstacleMotion& m = o.motion;
+    if (m.velocity.x != 0 || m.velocity.y != 0)
+      cv::arrowedLine(img, f(o.circle.center), f(o.circle.center + 2.0 * m.velocity), {0, 0, 0}, 2, cv::LINE_AA);
+    Vec2 from = o.circle.center;  // its waypoints, as a thin line ending in an arrow
+    for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
+      if (i + 1 < m.waypoints.size()) cv::line(img, f(from), f(m.waypoints[i]), {60, 60, 60}, 1, cv::LINE_AA);
+      else cv::arrowedLine(img, f(from), f(m.waypoints[i]), {60, 60, 60}, 1, cv::LINE_AA, 0, 0.05);
+      from = m.waypoints[i];
+    }
   }
   for (const auto& a : env.other_agvs()) draw_body(img, f, env.config().body, a.pose, {80, 80, 80}, 2);
 
