@@ -6,6 +6,23 @@
 
 namespace agv {
 
+Result<std::uint64_t> parse_model_version(const std::string& text) {
+  bool digits = !text.empty() && text.size() <= 16;
+  for (char c : text) digits = digits && c >= '0' && c <= '9';
+  const std::uint64_t v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+  if (!digits || v < 1 || v > kMaxModelVersion)
+    return Status{StatusCode::out_of_range, "model version '" + text + "' is not a whole number in [1, " + std::to_string(kMaxModelVersion) + "]"};
+  return v;
+}
+
+Result<std::uint64_t> model_version_of(const CompiledModel& model) {
+  const auto it = model.metadata().find(metadata_keys::model_version);
+  if (it == model.metadata().end()) return std::uint64_t{0};
+  auto v = parse_model_version(it->second);
+  if (!v.ok()) return Status{v.status().code(), std::string(metadata_keys::model_version) + ": " + v.status().message()};
+  return v;
+}
+
 std::string describe_tentacles(const TentacleFamily& f) {
   char buf[128];
   std::snprintf(buf, sizeof buf, "r_min=%.9g;rho=%.9g;n=%d", f.r_min, f.rho, f.n);

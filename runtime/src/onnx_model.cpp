@@ -72,6 +72,21 @@ Status add_node(GraphBuilder& g, const onnx::NodeProto& node, int index) {
   return op->compile(c);
 }
 
+// A graph output must compute the shape it declares (a named, symbolic
+// dimension matches any size): a model that says [1, 5] and computes [1, 4]
+// is refused, not trusted.
+Status check_declared_shape(const onnx::ValueInfoProto& out, const Shape& computed) {
+  if (!out.type().has_tensor_type() || !out.type().tensor_type().has_shape()) return Status::Ok();
+  const auto& dims = out.type().tensor_type().shape().dim();
+  bool same = dims.size() == static_cast<int>(computed.size());
+  for (int i = 0; same && i < dims.size(); ++i) same = !dims[i].has_dim_value() || dims[i].dim_value() == computed[i];
+  if (same) return Status::Ok();
+  Shape declared;
+  for (const auto& d : dims) declared.push_back(d.has_dim_value() ? d.dim_value() : -1);
+  return fail(StatusCode::mismatch, "graph output '" + out.name() + "'",
+              "declares shape " + shape_str(declared) + " but computes " + shape_str(computed));
+}
+
 // Folds an activation that directly follows a folded Gemm, and is the only
 // reader of its output, into the Gemm: one pass over the data fewer.
 void fuse_activations(Plan& plan) {
@@ -111,6 +126,7 @@ Result<std::unique_ptr<Plan>, ModelError> compile(const onnx::ModelProto& model,
     for (const auto& out : graph.output()) {
       const int* id = g.find(out.name());
       if (!id) return fail(StatusCode::invalid_argument, "graph output '" + out.name() + "'", "is never produced");
+      AGV_RETURN_IF_ERROR(check_declared_shape(out, plan->values[*id].shape));
       plan->output_ids.push_back(*id);
       plan->outputs.push_back({out.name(), plan->values[*id].shape});
     }

@@ -4,6 +4,9 @@
 // nothing was lost or overwritten. No case may crash (exit -1) or hang.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -190,6 +193,21 @@ TEST(HostileKeys, AKeyIsNeverOverwritten) {
   expect_refused(agv_exec({"keygen", "--out", d.string() + "/"}), 2, "is a folder", "keygen into a folder");
   EXPECT_FALSE(fs::exists(d / ".key"));
   EXPECT_EQ(fs::status(d / "k.key").permissions() & fs::perms::others_read, fs::perms::none) << "a private key is the owner's only";
+}
+
+TEST(HostilePush, VersionsAreBoundedAndNothingDeliveredIsNotSuccess) {
+  setenv("CYCLONEDDS_URI", "file://" AGV_TEST_SRC "/../proto/cyclonedds-loopback.xml", 1);
+  const fs::path d = fresh("push");
+  ASSERT_EQ(agv_exec({"keygen", "--out", (d / "k").string()}).exit_code, 0);
+  const std::string model = std::string(AGV_TEST_SRC) + "/../models/agv_actor.onnx", key = (d / "k.key").string();
+  const std::string domain = std::to_string(150 + getpid() % 50);  // no vehicle listens there
+  for (const char* bad : {"9223372036854775808", "-1", "0", "1e9"})
+    expect_refused(agv_exec({"push", model, "--key", key, "--domain", domain, "--version", bad, "--wait", "0"}), 2,
+                   "--version: model version", std::string("--version ") + bad);
+  expect_refused(agv_exec({"push", model, "--key", key, "--domain", domain, "--wait", "0.5"}), 1,
+                 "0 of at least 1 vehicle(s) took agv_actor version 59 within 0.5 s", "push to nobody");
+  EXPECT_EQ(agv_exec({"push", model, "--key", key, "--domain", domain, "--wait", "0", "--min-vehicles", "0"}).exit_code, 0)
+      << "with --min-vehicles 0 a publish alone is enough";
 }
 
 TEST(HostileCli, NamesAreEscapedAndCutAndSubcommandsListed) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "agv/dds/policy_publisher.hpp"
+#include "agv/model_contract.hpp"
 #include "agv/dds/policy_subscriber.hpp"
 #include "export/actor_export.hpp"
 
@@ -69,6 +70,25 @@ TEST(PolicyVerifier, AcceptsAGoodUpdate) {
   VerifyResult r = verify_policy(*msg, 1, verifier_for(k));
   ASSERT_TRUE(std::holds_alternative<std::unique_ptr<SlotEntry>>(r)) << to_string(std::get<Rejection>(r).reason);
   EXPECT_EQ(std::get<std::unique_ptr<SlotEntry>>(r)->model_version, 2u);
+}
+
+// A version past the bound, or a model that declares an unreadable one,
+// would lock a vehicle out of every later update: both are refused.
+TEST(PolicyVerifier, VersionsThatWouldLockAFleetOutAreRefused) {
+  Keys k;
+  const VerifierConfig v = verifier_for(k);
+  const std::string bytes = actor_bytes(3, 5);
+  const PolicyMessage huge = *sign_policy("agv_actor", kMaxModelVersion + 1, as_bytes(bytes), *k.trusted, StateSpec{});
+  EXPECT_EQ(rejection(verify_policy(huge, 1, v)), RejectReason::bad_version);
+  const PolicyMessage zero = *sign_policy("agv_actor", 0, as_bytes(bytes), *k.trusted, StateSpec{});
+  EXPECT_EQ(rejection(verify_policy(zero, 0, v)), RejectReason::bad_version);
+  const std::string minus_one = actor_bytes(3, -1);  // agv.model_version = "-1"
+  const PolicyMessage declared = *sign_policy("agv_actor", 9, as_bytes(minus_one), *k.trusted, StateSpec{});
+  EXPECT_EQ(rejection(verify_policy(declared, 1, v)), RejectReason::bad_version);
+  EXPECT_FALSE(parse_model_version("9223372036854775808").ok());
+  EXPECT_FALSE(parse_model_version("-1").ok());
+  EXPECT_FALSE(parse_model_version("1e9").ok());
+  EXPECT_EQ(*parse_model_version("9007199254740991"), kMaxModelVersion);
 }
 
 TEST(PolicyVerifier, RefusesEveryKindOfBadUpdate) {

@@ -157,6 +157,15 @@ TEST(OnnxValidation, UnsupportedAttributeAndDtype) {
   expect_rejected(load(r), StatusCode::unsupported, "graph input 'state'");
 }
 
+TEST(OnnxValidation, ADeclaredOutputShapeMustBeTheComputedOne) {
+  auto p = base_model();  // computes [1, 2]
+  p.mutable_graph()->mutable_output(0)->mutable_type()->mutable_tensor_type()->mutable_shape()->mutable_dim(1)->set_dim_value(5);
+  expect_rejected(load(p), StatusCode::mismatch, "graph output 'action': declares shape [1, 5] but computes [1, 2]");
+  auto q = base_model();  // a named (symbolic) dimension matches any size
+  q.mutable_graph()->mutable_output(0)->mutable_type()->mutable_tensor_type()->mutable_shape()->mutable_dim(0)->set_dim_param("N");
+  EXPECT_TRUE(load(q).ok());
+}
+
 TEST(OnnxValidation, ShapeMismatchAlongTheGraph) {
   auto p = base_model();
   // The second Gemm's weight: claim 2 x 5 instead of 2 x 3.

@@ -20,7 +20,10 @@ sleep 1
 "$agv" train --config "$src/tests/learn/tiny.yaml" --out "$work/run" --threads 1 --steps 150 \
   --publish-key "$work/trainer.key" --domain "$domain" >/dev/null 2>&1
 # An update signed by a key the vehicle does not trust.
-"$agv" push "$work/run/actor.onnx" --key "$work/intruder.key" --domain "$domain" --version 1000 --wait 1 >/dev/null
+# ... and agv push says it was not taken (exit 1).
+if "$agv" push "$work/run/actor.onnx" --key "$work/intruder.key" --domain "$domain" --version 1000 --wait 1 >/dev/null 2>&1; then
+  echo "the vehicle took an update signed by an untrusted key"; exit 1
+fi
 sleep 2
 kill -TERM $vehicle
 wait $vehicle || true

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <set>
 #include <nlohmann/json.hpp>
@@ -16,6 +18,7 @@
 
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/dds/policy_subscriber.hpp"
+#include "agv/dds/topics.hpp"
 #include "agv/model_contract.hpp"
 #include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
@@ -65,10 +68,38 @@ int run_keygen(const KeygenArgs& a) {
 // --- push ---------------------------------------------------------------------
 
 struct PushArgs {
-  std::string model, key, model_id = "agv_actor";
-  long version = -1;
-  int domain = 0;
+  std::string model, key, model_id = "agv_actor", version;
+  int domain = 0, min_vehicles = 1;
   double wait = 5.0;
+};
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
+}
+
+// Vehicles' statuses on agv/vehicle, by vehicle id (each keeps its latest).
+class VehicleStatusReader {
+ public:
+  static Result<VehicleStatusReader> open(dds_domainid_t domain) {
+    VehicleStatusReader r;
+    AGV_ASSIGN_OR_RETURN(r.participant_, dds::make_participant(domain));
+    AGV_ASSIGN_OR_RETURN(r.reader_, dds::open_endpoint(r.participant_, &agv_msg_VehicleStatus_desc, dds::kVehicleTopic,
+                                                       dds::TopicKind::latest_state, dds::Role::reader));
+    return r;
+  }
+  const std::map<std::string, agv_msg_VehicleStatus>& poll() {
+    dds::take_each<agv_msg_VehicleStatus>(reader_.entity, [this](const agv_msg_VehicleStatus& s) {
+      latest_[std::string(s.vehicle_id, strnlen(s.vehicle_id, sizeof s.vehicle_id))] = s;
+    });
+    return latest_;
+  }
+
+ private:
+  dds::Entity participant_;
+  dds::Endpoint reader_;
+  std::map<std::string, agv_msg_VehicleStatus> latest_;
 };
 
 int run_push(const PushArgs& a) {
@@ -77,13 +108,17 @@ int run_push(const PushArgs& a) {
   auto model = CompiledModel::load_bytes(dds::as_bytes(*bytes));
   if (!model.ok()) return fail("push", Status{model.status().code(), a.model + ": " + model.status().message()});
   const auto& meta = (*model)->metadata();
-  long version = a.version;
-  if (version < 0) {
-    const auto it = meta.find(metadata_keys::model_version);
-    if (it == meta.end())
-      return fail("push", {StatusCode::invalid_argument, std::string("the model has no ") + metadata_keys::model_version + "; pass --version"});
-    version = std::atol(it->second.c_str());
+  // The version: --version, else the model's own; either way in [1, 2^53 - 1].
+  auto declared = model_version_of(**model);
+  if (!declared.ok()) return fail("push", Status{declared.status().code(), a.model + ": " + declared.status().message()});
+  std::uint64_t version = *declared;
+  if (!a.version.empty()) {
+    auto given = parse_model_version(a.version);
+    if (!given.ok()) return fail("push", Status{given.status().code(), "--version: " + given.status().message()});
+    version = *given;
   }
+  if (version == 0)
+    return fail("push", {StatusCode::invalid_argument, std::string("the model has no ") + metadata_keys::model_version + "; pass --version"});
   // The header claims the spec the model itself declares; vehicles compare it with theirs.
   const auto spec_hash = meta.find(metadata_keys::state_spec_hash);
   if (spec_hash == meta.end())
@@ -92,15 +127,35 @@ int run_push(const PushArgs& a) {
   if (!key.ok()) return fail("push", key.status());
   auto pub = dds::PolicyPublisher::create(a.domain);
   if (!pub.ok()) return fail("push", pub.status());
+  auto statuses = VehicleStatusReader::open(a.domain);
+  if (!statuses.ok()) return fail("push", statuses.status());
   // Give vehicles a moment to match; late joiners get it anyway (transient-local)
   // for as long as this writer lives, which is why we linger before exiting.
-  pub->wait_for_readers(1, a.wait);
+  pub->wait_for_readers(std::max(1, a.min_vehicles), a.wait);
   auto msg = dds::sign_policy(a.model_id, static_cast<std::uint64_t>(version), dds::as_bytes(*bytes), *key, spec_hash->second);
   if (!msg.ok()) return fail("push", msg.status());
   if (Status s = pub->publish_raw(*msg); !s.ok()) return fail("push", s);
-  std::this_thread::sleep_for(std::chrono::duration<double>(a.wait));
-  std::printf("published %s version %ld (%zu bytes) on domain %d, signed by key %s\n", a.model_id.c_str(), version, bytes->size(),
-              a.domain, key->key_id().c_str());
+  // Delivered means taken: a vehicle reports the version in use on agv/vehicle.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.wait);
+  std::set<std::string> took, refused;
+  std::string reasons;
+  for (;;) {
+    took.clear(), refused.clear(), reasons.clear();
+    for (const auto& [id, s] : statuses->poll()) {
+      if (s.model_version == version) took.insert(id);
+      else if (s.rejected > 0) refused.insert(id), reasons += " " + id + ":" + s.last_rejection_reason;
+    }
+    if (static_cast<int>(took.size()) >= a.min_vehicles || std::chrono::steady_clock::now() >= deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (static_cast<int>(took.size()) < a.min_vehicles)
+    return fail("push", std::to_string(took.size()) + " of at least " + std::to_string(a.min_vehicles) + " vehicle(s) took " + a.model_id +
+                            " version " + std::to_string(version) + " within " + seconds_text(a.wait) + " s" +
+                            (reasons.empty() ? "" : "; refused by" + reasons),
+                1);
+  std::this_thread::sleep_until(deadline);  // late joiners still get it while this writer lives
+  std::printf("published %s version %llu (%zu bytes) on domain %d, signed by key %s; taken by %zu vehicle(s)\n", a.model_id.c_str(),
+              static_cast<unsigned long long>(version), bytes->size(), a.domain, key->key_id().c_str(), took.size());
   return 0;
 }
 
@@ -135,9 +190,9 @@ int run_vehicle(const VehicleArgs& a) {
   if (!model.ok()) return fail("vehicle", model.status());
   auto planner = Planner::create(*model, pc);
   if (!planner.ok()) return fail("vehicle", planner.status());
-  const auto version_it = (*model)->metadata().find("agv.model_version");
-  const std::uint64_t initial_version = version_it == (*model)->metadata().end() ? 0 : std::stoull(version_it->second);
-  dds::ModelSlot slot(std::make_unique<dds::SlotEntry>(dds::SlotEntry{initial_version, *model, std::move(planner).value(), 0}));
+  auto initial_version = model_version_of(**model);
+  if (!initial_version.ok()) return fail("vehicle", Status{initial_version.status().code(), a.model + ": " + initial_version.status().message()});
+  dds::ModelSlot slot(std::make_unique<dds::SlotEntry>(dds::SlotEntry{*initial_version, *model, std::move(planner).value(), 0}));
 
   dds::SubscriberConfig sc;
   sc.domain = a.domain;
@@ -156,7 +211,7 @@ int run_vehicle(const VehicleArgs& a) {
     out.event(j);
   });
   if (!sub.ok()) return fail("vehicle", sub.status());
-  out.event({{"event", "started"}, {"vehicle_id", a.vehicle_id}, {"model_version", initial_version}, {"domain", a.domain},
+  out.event({{"event", "started"}, {"vehicle_id", a.vehicle_id}, {"model_version", *initial_version}, {"domain", a.domain},
              {"trusted_keys", a.trust.size()}});
 
   std::signal(SIGINT, vehicle_stop);
@@ -217,10 +272,13 @@ Runner add_push_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("push", "Publish an ONNX actor to vehicles over DDS, signed");
   sub->add_option("model", args->model, "ONNX actor")->required()->check(CLI::ExistingFile);
   sub->add_option("--key", args->key, "Private key (agv keygen)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--version", args->version, "Model version (default: the model's agv.model_version)");
+  sub->add_option("--version", args->version, "Model version in [1, 2^53 - 1] (default: the model's agv.model_version)");
   sub->add_option("--model-id", args->model_id, "Model line (the DDS instance key)");
   sub->add_option("--domain", args->domain, "DDS domain id (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
-  sub->add_option("--wait", args->wait, "Seconds to wait for vehicles and to linger after writing")->check(CLI::Range(0.0, 3600.0));
+  sub->add_option("--wait", args->wait, "Seconds to wait for vehicles to take it, and to linger after writing")
+      ->check(CLI::Range(0.0, 3600.0));
+  sub->add_option("--min-vehicles", args->min_vehicles, "Exit 1 unless at least this many vehicles took the update within --wait")
+      ->check(CLI::Range(0, 100000));
   return [args] { return run_push(*args); };
 }
 

@@ -10,6 +10,7 @@ const char* to_string(RejectReason r) {
     case RejectReason::bad_hash: return "bad_hash";
     case RejectReason::unsigned_or_unknown_key: return "unsigned_or_unknown_key";
     case RejectReason::bad_signature: return "bad_signature";
+    case RejectReason::bad_version: return "bad_version";
     case RejectReason::downgrade: return "downgrade";
     case RejectReason::spec_mismatch: return "spec_mismatch";
     case RejectReason::invalid_model: return "invalid_model";
@@ -44,6 +45,8 @@ VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_versi
   if (!signer) return Rejection{RejectReason::unsigned_or_unknown_key, "no trusted key with id '" + h.key_id + "'"};
   if (!signer->verify(as_bytes(signed_bytes(h)), msg.signature))
     return Rejection{RejectReason::bad_signature, "Ed25519 signature does not verify with key " + h.key_id};
+  if (h.version < 1 || h.version > kMaxModelVersion)
+    return Rejection{RejectReason::bad_version, "version " + std::to_string(h.version) + " outside [1, " + std::to_string(kMaxModelVersion) + "]"};
   if (h.version <= current_version)
     return Rejection{RejectReason::downgrade, "version " + std::to_string(h.version) + " is not above " + std::to_string(current_version)};
   if (h.state_spec_hash != hash_to_hex(cfg.planner.spec.hash()))
@@ -53,6 +56,7 @@ VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_versi
   opts.max_model_bytes = cfg.max_model_bytes;
   auto model = CompiledModel::load_bytes(msg.onnx, opts);
   if (!model.ok()) return Rejection{reason_for(model.error().fault), model.error().message()};
+  if (auto declared = model_version_of(**model); !declared.ok()) return Rejection{RejectReason::bad_version, declared.status().message()};
   // The contract and the golden self-test, once, inside the Planner; a
   // pushed model always takes the self-test, whatever the local config says.
   PlannerConfig checked = cfg.planner;

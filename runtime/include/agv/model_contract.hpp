@@ -3,6 +3,7 @@
 // trust it drives with the state and action it was trained on, and the
 // checks that enforce it. The trainer writes these keys; the planner and the
 // DDS subscriber read them.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,15 @@ inline constexpr const char* training_step = "agv.training_step";      // decima
 inline constexpr const char* golden_input = "agv.golden_input";        // comma-separated floats
 inline constexpr const char* golden_output = "agv.golden_output";      // the model's output for it
 }  // namespace metadata_keys
+
+// Model versions are whole numbers in [1, kMaxModelVersion] (2^53 - 1, exact
+// in JSON and in a double), written in digits: "-1", "1e9" or a value past
+// the bound is refused rather than wrapped or clamped, so no version can
+// lock a vehicle out of every later update.
+inline constexpr std::uint64_t kMaxModelVersion = (std::uint64_t{1} << 53) - 1;
+Result<std::uint64_t> parse_model_version(const std::string& text);
+// The model's agv.model_version, 0 when it has none; an unreadable one is an error.
+Result<std::uint64_t> model_version_of(const CompiledModel& model);
 
 std::string describe_tentacles(const TentacleFamily& f);
 std::string format_floats(std::span<const float> values);

@@ -23,6 +23,7 @@ enum class RejectReason {
   bad_hash,
   unsigned_or_unknown_key,
   bad_signature,
+  bad_version,  // outside [1, kMaxModelVersion], or not the version the model itself declares
   downgrade,
   spec_mismatch,
   invalid_model,
