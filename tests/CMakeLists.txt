@@ -73,6 +73,7 @@ if(AGV_BUILD_TRAINER)
     learn/checkpoint_test.cpp
     service/training_service_test.cpp
     eval/evaluation_test.cpp
+    eval/agents_test.cpp
   )
   target_link_libraries(agv_learn_tests PRIVATE agv_service agv_learn agv_eval agv_export GTest::gtest_main)
   target_compile_definitions(agv_learn_tests PRIVATE AGV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}" AGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -59,7 +59,7 @@ agv_folder(agv_config config SOURCES config/yaml_section.cpp PUBLIC yaml-cpp)
 
 # The workshop simulator.
 agv_folder(agv_sim sim
-  SOURCES sim/scenario.cpp sim/obstacle_motion.cpp sim/path_smoother.cpp sim/footprint.cpp sim/laser_scanner.cpp sim/environment.cpp
+  SOURCES sim/scenario.cpp sim/obstacle_motion.cpp sim/agent_driver.cpp sim/path_smoother.cpp sim/footprint.cpp sim/laser_scanner.cpp sim/environment.cpp
           sim/random_scenario.cpp
   PUBLIC agv_runtime
   PRIVATE agv_config yaml-cpp ${CHOLMOD_LIBRARY})
@@ -73,7 +73,7 @@ agv_folder(agv_policies policies
 
 # Episodes, metrics, suites: judging any policy, the runtime's Planner included.
 agv_folder(agv_eval eval
-  SOURCES eval/episode.cpp eval/evaluation.cpp eval/suites.cpp
+  SOURCES eval/episode.cpp eval/evaluation.cpp eval/suites.cpp eval/agent_drivers.cpp
   PUBLIC agv_sim agv_policies agv_runtime
   PRIVATE agv_files)
 

@@ -15,12 +15,12 @@ for w in 1 2; do
     > "$work/w$w.out" 2> "$work/w$w.err" &
 done
 "$agv" train --config "$cfg" --out "$work/run" --threads 1 --local-workers 0 --remote-workers --domain "$domain" \
-  --publish-key "$work/k.key" --steps 300 --json > "$work/train.json" 2>/dev/null
+  --publish-key "$work/k.key" --steps 1000 --json > "$work/train.json" 2>/dev/null
 kill -TERM $(jobs -p) 2>/dev/null || true
 wait || true
 cat "$work/train.json"
 cat "$work"/w*.out "$work"/w*.err
-grep -q '"updates":300' "$work/train.json"
+grep -q '"updates":1000' "$work/train.json"
 # Both workers took at least one of the trainer's models.
 grep -q "model accepted" "$work/w1.err"
 grep -q "model accepted" "$work/w2.err"

@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "cli/errors.hpp"
 #include "cli/json_out.hpp"
+#include "eval/agent_drivers.hpp"
 #include "cli/scenario_arg.hpp"
 #include "policies/scripted_policies.hpp"
 #include "viz/scene_png.hpp"
@@ -31,6 +32,7 @@ int run_sim(const SimArgs& a) {
   const sim::EnvConfig cfg;
   auto env = sim::Environment::create(*scenario, cfg);
   if (!env.ok()) return fail(Status{env.status().code(), scenario->name + ": " + env.status().message()});
+  if (Status s = eval::attach_agent_drivers(*env, *scenario); !s.ok()) return fail(s);
   const sim::Environment initial = *env;
 
   const StateSpec spec = sim::state_spec_for(cfg);

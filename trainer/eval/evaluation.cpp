@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "eval/agent_drivers.hpp"
 #include "policies/apf_policy.hpp"
 #include "policies/scripted_policies.hpp"
 #include "sim/random_scenario.hpp"
@@ -167,6 +168,7 @@ Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector
   for (const sim::Scenario& sc : scenarios) {
     auto env = sim::Environment::create(sc, env_cfg);
     if (!env.ok()) return Status{env.status().code(), sc.name + ": " + env.status().message()};
+    AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, sc));
     auto policy = make_policy();
     if (!policy.ok()) return policy.status();
     const sim::Environment initial = *env;

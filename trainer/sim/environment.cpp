@@ -93,12 +93,62 @@ void Environment::move_others() {
       m.circle.center = m.motion.position_at(m.start, t);
     }
   }
-  for (OtherAgv& a : agvs_) {
+  for (std::size_t i = 0; i < agvs_.size(); ++i) {
+    OtherAgv& a = agvs_[i];
+    if (a.driver) {
+      const DriveCommand c = drive_agent(i);
+      a.pose = drive_arc(a.pose, c.curvature, c.speed * cfg_.dt);
+      a.speed_now = c.speed;
+      continue;
+    }
     const PathProjection proj = a.path.project(a.pose.position());
     if (proj.s >= a.path.length()) continue;  // parked at its path end
     const Vec2 target = to_body(a.pose, a.path.point_at(proj.s + cfg_.other_agv_lookahead));
     const double curvature = 2.0 * target.y / std::max(1e-6, norm2(target));
     a.pose = drive_arc(a.pose, curvature, a.speed * cfg_.dt);
+    a.speed_now = a.speed;
+  }
+}
+
+void Environment::set_driver(std::size_t i, std::shared_ptr<AgentDriver> driver) {
+  if (i < agvs_.size()) agvs_[i].driver = std::move(driver);
+}
+
+// A driven AGV: its own scan (obstacles, aisle edges, the ego and the other
+// AGVs), its planner's command, then its safety stop.
+DriveCommand Environment::drive_agent(std::size_t i) {
+  OtherAgv& a = agvs_[i];
+  if (a.halted) return {};
+  std::vector<Segment> seen(path_.edges().begin(), path_.edges().end());
+  for (const Segment& s : cfg_.body.sides(pose_)) seen.push_back(s);
+  for (std::size_t j = 0; j < agvs_.size(); ++j)
+    if (j != i)
+      for (const Segment& s : cfg_.body.sides(agvs_[j].pose)) seen.push_back(s);
+  std::vector<float> ranges(static_cast<std::size_t>(cfg_.laser.beams));
+  scanner_.scan(a.pose, circles_, seen, &rng_, ranges);
+  DriveCommand c = a.driver->drive({a.pose, a.speed_now, a.path, ranges, a.path.length()});
+  if (!std::isfinite(c.curvature) || !std::isfinite(c.speed) || c.speed < 0.0) c = {};
+  if (protective_field_blocked(field_, cfg_.body, cfg_.laser, ranges, c.speed)) c.speed = 0.0;
+  return c;
+}
+
+void Environment::record_agent_contacts() {
+  auto record = [&](std::size_t i, Contact::Kind kind, int index) {
+    agent_contacts_.push_back({static_cast<int>(i), kind, index, steps_, agvs_[i].pose.position()});
+    if (agvs_[i].driver) agvs_[i].halted = true;
+  };
+  for (std::size_t i = 0; i < agvs_.size(); ++i) {
+    OtherAgv& a = agvs_[i];
+    if (a.halted) continue;
+    std::optional<std::pair<Contact::Kind, int>> hit;
+    for (std::size_t k = 0; k < circles_.size() && !hit; ++k)
+      if (overlaps(cfg_.body, a.pose, circles_[k])) hit.emplace(Contact::Kind::obstacle, static_cast<int>(k));
+    for (std::size_t j = 0; j < agvs_.size() && !hit; ++j)
+      if (j != i && overlaps(cfg_.body, a.pose, cfg_.body, agvs_[j].pose)) hit.emplace(Contact::Kind::agv, static_cast<int>(j));
+    for (std::size_t e = 0; e < path_.edges().size() && !hit; ++e)
+      if (overlaps(cfg_.body, a.pose, path_.edges()[e])) hit.emplace(Contact::Kind::edge, -1);
+    if (hit && !a.touching) record(i, hit->first, hit->second);
+    a.touching = hit.has_value();
   }
 }
 
@@ -156,6 +206,7 @@ StepResult Environment::step(double curvature, double speed) {
   speed_ = speed;
   ++steps_;
   gather_geometry();
+  record_agent_contacts();
 
   const PathProjection p1 = path_.project(pose_.position());
   const double full_step = cfg_.speed * cfg_.dt;

@@ -4,6 +4,7 @@
 //
 // An environment is a value: cheap to move, no threads, deterministic given
 // the scenario and its seed. A worker thread owns many of them.
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -13,6 +14,7 @@
 #include "agv/state_spec.hpp"
 #include "agv/zone_class.hpp"
 #include "agv/zones.hpp"
+#include "sim/agent_driver.hpp"
 #include "sim/footprint.hpp"
 #include "sim/laser_scanner.hpp"
 #include "sim/path_smoother.hpp"
@@ -67,11 +69,24 @@ struct MovingCircle {
   Vec2 start;  // where it was at the episode's start
 };
 
-// Another AGV: follows its own path by pure pursuit, a dynamic obstacle.
+// Another AGV: blind (pure pursuit along its path) unless it has a driver.
 struct OtherAgv {
   Pose2 pose;
   GlobalPath path;
-  double speed;
+  double speed;                          // its cruise speed
+  std::shared_ptr<AgentDriver> driver;   // null: blind
+  double speed_now = 0.0;                // what it drove in the last step
+  bool halted = false;                   // a driven AGV stops for good after a contact
+  bool touching = false;                 // in contact with something now (contacts are recorded as they begin)
+};
+
+// A contact of another AGV (the ego's own contact is Environment::contact()).
+struct AgentContact {
+  int agv = -1;
+  Contact::Kind kind = Contact::Kind::obstacle;  // obstacle, agv or edge
+  int index = -1;
+  int step = 0;
+  Vec2 at;
 };
 
 class Environment {
@@ -89,6 +104,10 @@ class Environment {
   const std::optional<Contact>& contact() const { return contact_; }
   std::span<const MovingCircle> obstacles() const { return obstacles_; }
   std::span<const OtherAgv> other_agvs() const { return agvs_; }
+  // Every contact another AGV had, in order.
+  std::span<const AgentContact> agent_contacts() const { return agent_contacts_; }
+  // Drives AGV `i` with `driver` from now on (its own laser, under its safety stop).
+  void set_driver(std::size_t i, std::shared_ptr<AgentDriver> driver);
 
   // The laser scan at the current pose (spec: config().laser.beams ranges).
   void scan(std::span<float> ranges);
@@ -101,6 +120,8 @@ class Environment {
  private:
   Environment(const EnvConfig& cfg, GlobalPath path) : cfg_(cfg), path_(std::move(path)), scanner_(cfg.laser, cfg.range_noise) {}
   void move_others();
+  DriveCommand drive_agent(std::size_t i);
+  void record_agent_contacts();
   void gather_geometry();
   bool completed(const Pose2& before) const;
 
@@ -117,6 +138,8 @@ class Environment {
   int max_steps_ = 0;
   Outcome outcome_ = Outcome::running;
   std::optional<Contact> contact_;
+  std::vector<AgentContact> agent_contacts_;
+  ProtectiveField field_;
   // Scratch, rebuilt after every move: obstacles as circles, and segments
   // (edges first, then the other AGVs' sides).
   std::vector<Circle> circles_;

@@ -163,13 +163,23 @@ Scenario parse(const YAML::Node& root) {
     if (agvs.size() > kMaxAgvs) fail(agvs, "agvs", std::to_string(agvs.size()) + " exceed the limit of " + std::to_string(kMaxAgvs));
     for (std::size_t i = 0; i < agvs.size(); ++i) {
       const std::string k = "agvs[" + std::to_string(i) + "]";
-      require_map(agvs[i], k, {"start", "path", "speed"});
+      require_map(agvs[i], k, {"start", "path", "speed", "planner", "model"});
       AgvSpec a;
       if (!agvs[i]["start"]) fail(agvs[i], k + ".start", "missing");
       a.start = pose(agvs[i]["start"], k + ".start");
       if (!agvs[i]["path"]) fail(agvs[i], k + ".path", "missing");
       a.path = path_items(agvs[i]["path"], k + ".path");
       if (agvs[i]["speed"]) a.speed = bounded(positive(agvs[i], "speed", k + ".speed"), agvs[i]["speed"], k + ".speed", 0.0, kMaxSpeed);
+      if (const YAML::Node p = agvs[i]["planner"]) {
+        a.planner = p.IsScalar() ? p.Scalar() : "";
+        if (a.planner != "blind" && a.planner != "tentacle-rule" && a.planner != "drl")
+          fail(p, k + ".planner", "expected blind | tentacle-rule | drl");
+      }
+      if (const YAML::Node m = agvs[i]["model"]) {
+        if (!m.IsScalar() || m.Scalar().empty()) fail(m, k + ".model", "expected an ONNX file name");
+        if (a.planner != "drl") fail(m, k + ".model", "goes with planner: drl");
+        a.model = m.Scalar();
+      }
       sc.agvs.push_back(std::move(a));
     }
   }

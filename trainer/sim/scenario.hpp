@@ -28,11 +28,16 @@ struct ObstacleSpec {
   ObstacleMotion motion;  // none: a static obstacle
 };
 
-// Another AGV in the aisle: a dynamic obstacle that drives its own path.
+// Another AGV in the aisle, driving its own path. `planner`: "blind" (pure
+// pursuit, sees nothing: the default, today's meaning of every file),
+// "tentacle-rule" or "drl" (`model`, default the shipped actor); the last
+// two see with their own laser and have a safety stop (sim/agent_driver.hpp).
 struct AgvSpec {
   Pose2 start;
   std::vector<PathItem> path;
   double speed = 0.5;
+  std::string planner = "blind";
+  std::string model;
 };
 
 // Limits a scenario file must keep (refused at parse time, naming the key):

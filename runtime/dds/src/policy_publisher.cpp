@@ -18,6 +18,10 @@ Result<PolicyPublisher> PolicyPublisher::create(dds_domainid_t domain) {
   return p;
 }
 
+PolicyPublisher::~PolicyPublisher() {
+  if (policy_.entity) dds_wait_for_acks(policy_.entity.get(), DDS_SECS(2));
+}
+
 Status PolicyPublisher::publish(const std::string& model_id, std::uint64_t version, std::span<const std::uint8_t> onnx,
                                 const Ed25519Key& key, const StateSpec& spec, int retries) {
   auto msg = sign_policy(model_id, version, onnx, key, spec);

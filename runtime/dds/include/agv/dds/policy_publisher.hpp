@@ -12,6 +12,12 @@ namespace agv::dds {
 class PolicyPublisher {
  public:
   static Result<PolicyPublisher> create(dds_domainid_t domain);
+  // Waits (up to 2 s) until matched vehicles acknowledged what was written,
+  // so a trainer or `agv push` that exits right after its last write still
+  // delivers it.
+  ~PolicyPublisher();
+  PolicyPublisher(PolicyPublisher&&) noexcept = default;
+  PolicyPublisher& operator=(PolicyPublisher&&) noexcept = default;
 
   // Publishes `onnx` as `version` of `model_id`, signed with `key`.
   Status publish(const std::string& model_id, std::uint64_t version, std::span<const std::uint8_t> onnx, const Ed25519Key& key,

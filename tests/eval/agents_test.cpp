@@ -1,0 +1,87 @@
+// Other AGVs as agents: blind ones drive through whatever stands on their
+// path (their contacts recorded, the ego's not its fault); ones with a
+// planner see with their own laser and stop or swerve, under a safety stop.
+#include "eval/agent_drivers.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sim/scenario.hpp"
+
+namespace agv::eval {
+namespace {
+
+const std::string kAisle = "aisle_width: 2.0\npath: [[0, 0], [20, 0]]\nstart: {x: 1, y: 0}\n";
+
+Result<sim::Environment> scene(const std::string& yaml) {
+  auto sc = sim::parse_scenario(kAisle + yaml);
+  if (!sc.ok()) return sc.status();
+  auto env = sim::Environment::create(*sc, {});
+  if (!env.ok()) return env.status();
+  AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, *sc));
+  return env;
+}
+
+// The ego stands still; another AGV comes straight at it along the same line.
+sim::Outcome stand_while_it_comes(const std::string& planner) {
+  auto env = scene("agvs:\n  - {start: {x: 5, y: 0, theta: 3.14159265}, path: [[5, 0], [0, 0]], speed: 0.5, planner: " + planner + "}\n");
+  EXPECT_TRUE(env.ok()) << env.status().to_string();
+  if (!env.ok()) return sim::Outcome::running;
+  sim::StepResult r;
+  for (int i = 0; i < 120 && r.outcome == sim::Outcome::running; ++i) r = env->step(0.0, 0.0);
+  if (r.outcome == sim::Outcome::collision) EXPECT_FALSE(env->contact()->ego_at_fault) << "the ego stood still";
+  return r.outcome;
+}
+
+TEST(Agents, ABlindAgvDrivesIntoAWaitingOneAReactiveOneDoesNot) {
+  EXPECT_EQ(stand_while_it_comes("blind"), sim::Outcome::collision);
+  EXPECT_EQ(stand_while_it_comes("tentacle-rule"), sim::Outcome::running);
+  EXPECT_EQ(stand_while_it_comes("drl"), sim::Outcome::running);
+}
+
+TEST(Agents, EveryContactOfAnotherAgvIsRecorded) {
+  // A pallet on the other AGV's path; the ego waits far behind it.
+  const std::string pallet = "obstacles:\n  - {x: 6, y: 0, r: 0.3}\n";
+  for (const char* planner : {"blind", "tentacle-rule"}) {
+    auto env = scene(pallet + "agvs:\n  - {start: {x: 9, y: 0, theta: 3.14159265}, path: [[9, 0], [3.5, 0]], speed: 0.5, planner: " +
+                     planner + "}\n");
+    ASSERT_TRUE(env.ok()) << env.status().to_string();
+    for (int i = 0; i < 150 && env->outcome() == sim::Outcome::running; ++i) env->step(0.0, 0.0);
+    if (std::string(planner) == "blind") {
+      ASSERT_EQ(env->agent_contacts().size(), 1u) << "driving through the pallet is one contact, not one per step";
+      EXPECT_EQ(env->agent_contacts()[0].kind, sim::Contact::Kind::obstacle);
+      EXPECT_EQ(env->agent_contacts()[0].index, 0);
+    } else {
+      EXPECT_TRUE(env->agent_contacts().empty()) << "the tentacle rule drives round the pallet or stops";
+    }
+  }
+}
+
+TEST(Agents, ScenarioFilesNameThePlanner) {
+  EXPECT_NE(sim::parse_scenario(kAisle + "agvs:\n  - {start: {x: 5, y: 0}, path: [[5, 0], [9, 0]], planner: psychic}\n")
+                .status().message().find("expected blind | tentacle-rule | drl"),
+            std::string::npos);
+  EXPECT_NE(sim::parse_scenario(kAisle + "agvs:\n  - {start: {x: 5, y: 0}, path: [[5, 0], [9, 0]], model: m.onnx}\n")
+                .status().message().find("goes with planner: drl"),
+            std::string::npos);
+  EXPECT_EQ(scene("agvs:\n  - {start: {x: 5, y: 0}, path: [[5, 0], [9, 0]], planner: drl, model: /no/such.onnx}\n").status().code(),
+            StatusCode::io_error);
+  auto blind = sim::parse_scenario(kAisle + "agvs:\n  - {start: {x: 5, y: 0}, path: [[5, 0], [9, 0]]}\n");
+  ASSERT_TRUE(blind.ok());
+  EXPECT_EQ(blind->agvs[0].planner, "blind") << "files keep their meaning";
+}
+
+TEST(Agents, TheProtectiveFieldCoversTheBrakingDistanceAhead) {
+  const sim::Footprint body;
+  const LaserConfig laser;
+  std::vector<float> scan(static_cast<std::size_t>(laser.beams), INFINITY);
+  const std::size_t ahead = static_cast<std::size_t>(laser.beams / 2);  // the beam straight ahead
+  scan[ahead] = 0.3f;  // a return 0.6 m ahead of the body centre
+  EXPECT_TRUE(sim::protective_field_blocked({}, body, laser, scan, 0.5)) << "at 0.5 m/s the field reaches 0.3 + 0.1 + 0.05 + 0.25 = 0.7 m from the centre";
+  EXPECT_FALSE(sim::protective_field_blocked({}, body, laser, scan, 0.0)) << "standing, nothing to brake for";
+  scan[ahead] = 1.5f;
+  EXPECT_FALSE(sim::protective_field_blocked({}, body, laser, scan, 0.5));
+  EXPECT_TRUE(sim::protective_field_blocked({}, body, laser, scan, 1.5)) << "faster needs a longer field";
+}
+
+}  // namespace
+}  // namespace agv::eval

@@ -1,0 +1,18 @@
+#pragma once
+// Planners for the other AGVs of a scene (sim/agent_driver.hpp): each
+// scenario AGV whose `planner` is tentacle-rule or drl gets its own policy
+// and state builder, fed by its own laser. Blind ones stay as they are.
+#include <memory>
+#include <string>
+
+#include "agv/onnx_model.hpp"
+#include "sim/environment.hpp"
+
+namespace agv::eval {
+
+// `shipped_model`: the actor for drl AGVs that name no `model` (may be null
+// when no AGV needs it).
+Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario,
+                            const std::shared_ptr<const CompiledModel>& shipped_model = nullptr);
+
+}  // namespace agv::eval
