@@ -39,7 +39,7 @@ endfunction()
 
 # Bottom: a dense network as a value; files written whole.
 agv_folder(agv_nn nn PUBLIC Eigen3::Eigen)
-agv_folder(agv_files files SOURCES files/atomic_file.cpp files/crc32c.cpp files/data_dir.cpp PUBLIC agv_runtime)
+agv_folder(agv_files files SOURCES files/atomic_file.cpp files/crc32c.cpp files/data_dir.cpp files/small_file.cpp PUBLIC agv_runtime)
 
 # The shipped files, where files::data_dir() finds them: <prefix>/share/agv-tentacle,
 # linked into the build tree so that build/bin/agv finds them as an installed one does.
@@ -62,7 +62,7 @@ agv_folder(agv_sim sim
   SOURCES sim/scenario.cpp sim/obstacle_motion.cpp sim/agent_driver.cpp sim/path_smoother.cpp sim/footprint.cpp sim/laser_scanner.cpp sim/environment.cpp
           sim/random_scenario.cpp
   PUBLIC agv_runtime
-  PRIVATE agv_config yaml-cpp ${CHOLMOD_LIBRARY})
+  PRIVATE agv_config agv_files yaml-cpp ${CHOLMOD_LIBRARY})
 target_include_directories(agv_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 # Scripted baselines (tentacle rule, APF) behind the simulator's policy interface.
@@ -135,6 +135,6 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/cli ${AGV_INCLUDE_ROOTS}/cli/cli SY
 target_include_directories(agv PRIVATE ${AGV_INCLUDE_ROOTS}/cli)
 target_link_libraries(agv PRIVATE agv_service agv_bench agv_alloc_counter agv_net agv_eval agv_viz agv_export agv_sim agv_runtime_dds agv_runtime
                                   CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(agv PRIVATE agv_files)
+target_link_libraries(agv PRIVATE agv_config agv_files)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)
 install(TARGETS agv RUNTIME DESTINATION bin)

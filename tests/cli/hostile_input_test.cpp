@@ -91,7 +91,7 @@ TEST(HostileConfig, EveryBadConfigIsOneClearLineAndExitTwo) {
     expect_refused(r, 2, c.fragment, c.name);
     EXPECT_FALSE(fs::exists(d / "run" / "checkpoint.bin")) << c.name << ": a refused config must not start a run";
   }
-  expect_refused(agv_exec({"train", "--config", "/dev/zero", "--out", (d / "run").string()}), 2, "not a file", "/dev/zero");
+  expect_refused(agv_exec({"train", "--config", "/dev/zero", "--out", (d / "run").string()}), 2, "is not a regular file", "/dev/zero");
 }
 
 TEST(HostileScenario, EveryBadScenarioIsOneClearLineAndExitTwo) {

@@ -1,5 +1,7 @@
 #include "cli/arg_checks.hpp"
 
+#include "config/yaml_section.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -9,11 +11,7 @@ namespace agv::cli {
 CLI::Validator seed_check() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
-        bool digits = !s.empty() && s.size() <= 20;
-        for (char c : s) digits = digits && c >= '0' && c <= '9';
-        errno = 0;
-        if (digits) (void)std::strtoull(s.c_str(), nullptr, 10);
-        if (!digits || errno == ERANGE) return "a seed is a whole number in [0, 18446744073709551615]";
+        if (!config::parse_seed(s)) return std::string("a seed is ") + config::kSeedRange;
         return {};
       },
       "SEED");

@@ -81,17 +81,23 @@ void Section::integer(const char* key, std::size_t& out, long lo, long hi) const
   out = static_cast<std::size_t>(x);
 }
 
+std::optional<std::uint64_t> parse_seed(const std::string& text) {
+  bool digits = !text.empty() && text.size() <= 20;
+  for (char c : text) digits = digits && c >= '0' && c <= '9';
+  if (!digits) return std::nullopt;
+  errno = 0;
+  const unsigned long long x = std::strtoull(text.c_str(), nullptr, 10);
+  if (errno == ERANGE) return std::nullopt;
+  return x;
+}
+
 void Section::seed(const char* key, std::uint64_t& out) const {
   const YAML::Node v = node_[key];
   if (!v) return;
   const std::string text = v.IsScalar() ? v.Scalar() : "";
-  // Digits only: "-1", "1e23" and 2^64 are refused, not wrapped or clamped.
-  bool digits = !text.empty() && text.size() <= 20;
-  for (char ch : text) digits = digits && ch >= '0' && ch <= '9';
-  errno = 0;
-  const unsigned long long x = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
-  if (!digits || errno == ERANGE) fail(v, name(key), "'" + text + "' is not a whole number in [0, 18446744073709551615]");
-  out = x;
+  const auto seed = parse_seed(text);
+  if (!seed) fail(v, name(key), "'" + text + "' is not " + kSeedRange);
+  out = *seed;
 }
 
 void Section::boolean(const char* key, bool& out) const {

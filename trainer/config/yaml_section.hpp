@@ -24,6 +24,11 @@ struct ConfigError : std::runtime_error {
 // A number the way people write it in an error: 0.999, 1000000, 32.
 std::string plain(double v);
 
+// A seed as people write one: digits only, 0 .. 2^64 - 1 ("-1", "1e23" and
+// 2^64 are not seeds, rather than wrapped or clamped ones).
+std::optional<std::uint64_t> parse_seed(const std::string& text);
+inline constexpr const char* kSeedRange = "a whole number in [0, 18446744073709551615]";
+
 // The first key of mapping `node` that is not in `known`, or that appears
 // twice, with what is wrong; none when every key is fine.
 struct KeyProblem {

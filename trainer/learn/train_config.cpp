@@ -2,11 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "config/yaml_section.hpp"
+#include "files/small_file.hpp"
 
 namespace agv::learn {
 
@@ -23,15 +22,9 @@ std::string TrainConfig::describe() const {
 }
 
 Result<TrainConfig> load_train_config(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return Status{StatusCode::io_error, "cannot read config '" + path + "' (not a file)"};
-  if (std::filesystem::file_size(path, ec) > kMaxConfigBytes)
-    return Status{StatusCode::out_of_range, path + ": larger than the limit of " + std::to_string(kMaxConfigBytes) + " bytes"};
-  std::ifstream in(path);
-  if (!in) return Status{StatusCode::io_error, "cannot read config '" + path + "'"};
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_train_config(text.str(), path);
+  auto text = files::read_small_file(path, kMaxConfigBytes);
+  if (!text.ok()) return Status{text.status().code(), "config: " + text.status().message()};
+  return parse_train_config(*text, path);
 }
 
 // Every key, its bounds and its meaning: trainer/configs/default.yaml.

@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "config/yaml_section.hpp"
+#include "files/small_file.hpp"
 
 namespace agv::sim {
 namespace {
@@ -184,13 +185,10 @@ Scenario parse(const YAML::Node& root) {
     }
   }
   if (const YAML::Node seed = root["seed"]) {
-    // Digits only: -1, 1e23 and 2^64 are refused, not wrapped or clamped.
     const std::string text = seed.IsScalar() ? seed.Scalar() : "";
-    bool digits = !text.empty() && text.size() <= 20;
-    for (char c : text) digits = digits && c >= '0' && c <= '9';
-    errno = 0;
-    if (digits) sc.seed = std::strtoull(text.c_str(), nullptr, 10);
-    if (!digits || errno == ERANGE) fail(seed, "seed", "'" + text + "' is not a whole number in [0, 18446744073709551615]");
+    const auto value = config::parse_seed(text);
+    if (!value) fail(seed, "seed", "'" + text + "' is not " + config::kSeedRange);
+    sc.seed = *value;
   }
   if (root["goal_distance"])
     sc.goal_distance = bounded(positive(root, "goal_distance", "goal_distance"), root["goal_distance"], "goal_distance", 0.0, kMaxPathLength);
@@ -228,16 +226,9 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
 }
 
 Result<Scenario> load_scenario(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return Status{StatusCode::io_error, "no scenario file '" + path + "'"};
-  if (!std::filesystem::is_regular_file(path, ec)) return Status{StatusCode::io_error, "'" + path + "' is not a regular file"};
-  if (std::filesystem::file_size(path, ec) > kMaxScenarioBytes)
-    return Status{StatusCode::out_of_range, path + ": larger than the limit of " + std::to_string(kMaxScenarioBytes) + " bytes"};
-  std::ifstream in(path);
-  if (!in) return Status{StatusCode::io_error, "cannot open scenario file '" + path + "'"};
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return parse_scenario(buf.str(), path);
+  auto text = files::read_small_file(path, kMaxScenarioBytes);
+  if (!text.ok()) return Status{text.status().code(), "scenario: " + text.status().message()};
+  return parse_scenario(*text, path);
 }
 
 std::optional<Vec2> first_crossing(const std::vector<Vec2>& pts) {
