@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -134,6 +135,33 @@ TEST(TrainConfig, RefusesBadFiles) {
   EXPECT_FALSE(load_train_config(d + "/bad_range.yaml").ok());
   EXPECT_EQ(load_train_config(d + "/missing.yaml").status().code(), StatusCode::io_error);
   EXPECT_TRUE(load_train_config(std::string(AGV_SOURCE_DIR) + "/trainer/configs/default.yaml").ok());
+}
+
+}  // namespace
+}  // namespace agv::service
+
+namespace agv::service {
+namespace {
+
+// A model that fails the vehicle's own checks is refused at export: never
+// written, so never published.
+TEST(ModelExport, AModelThatFailsItsOwnChecksIsNotWritten) {
+  const std::string dir = ::testing::TempDir() + "/agv_export_refused";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/models");
+  ModelExportConfig cfg;
+  cfg.out_dir = dir;
+  cfg.eval_episodes = 0;
+  sim::Rng rng(5);
+  learn::Mlp actor({cfg.spec.size(), 16, cfg.action.size()}, learn::Activation::relu, learn::Activation::tanh, rng);
+  auto good = export_and_evaluate(cfg, actor, 1, 10, 100);
+  ASSERT_TRUE(good.ok()) << good.status().to_string();
+  EXPECT_TRUE(std::filesystem::exists(dir + "/models/actor_v000001.onnx"));
+  actor.layers()[0].W(3, 7) = std::nanf("");
+  auto bad = export_and_evaluate(cfg, actor, 2, 20, 200);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("fails its own checks, not written"), std::string::npos) << bad.status().message();
+  EXPECT_FALSE(std::filesystem::exists(dir + "/models/actor_v000002.onnx"));
 }
 
 }  // namespace

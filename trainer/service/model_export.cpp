@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "agv/onnx_model.hpp"
+#include "agv/planner.hpp"
 #include "eval/evaluation.hpp"
 #include "export/actor_export.hpp"
 #include "files/atomic_file.hpp"
@@ -24,11 +25,18 @@ Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const le
   char name[64];
   std::snprintf(name, sizeof name, "/models/actor_v%06ld.onnx", version);
   ExportedModel e{cfg.out_dir + name, version, updates, 0.0, std::move(bytes).value(), hash_to_hex(cfg.spec.hash())};
+  // The vehicle's own checks (load, contract, golden self-test) before the
+  // file exists: a model that fails them is neither written nor published.
+  auto model = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(e.onnx.data()), e.onnx.size()});
+  if (!model.ok()) return Status{model.status().code(), "version " + std::to_string(version) + " fails its own checks, not written: " + model.status().message()};
+  PlannerConfig checks;
+  checks.spec = cfg.spec;
+  checks.action = cfg.action;
+  if (auto planner = Planner::create(*model, checks); !planner.ok())
+    return Status{planner.status().code(), "version " + std::to_string(version) + " fails its own checks, not written: " + planner.status().message()};
   for (const std::string& path : {e.path, cfg.out_dir + "/actor.onnx"})
     if (Status s = files::write_file_atomic(path, e.onnx); !s.ok()) return s;
   if (cfg.eval_episodes > 0) {
-    auto model = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(e.onnx.data()), e.onnx.size()});
-    if (!model.ok()) return Status{model.status().code(), e.path + " does not load: " + model.status().message()};
     auto summary = eval::evaluate_model(*model, eval::evaluation_scenarios(cfg.validation, cfg.eval_episodes, 0), false);
     if (!summary.ok()) return Status{summary.status().code(), "validation of " + e.path + ": " + summary.status().message()};
     e.eval_success = summary->success_rate;

@@ -1,9 +1,9 @@
 #pragma once
 // The export-and-evaluate step of a run: the learner's actor as the ONNX file
-// vehicles load (contract metadata, golden pair), written whole to
-// models/actor_vNNNNNN.onnx and actor.onnx, then loaded back through the
-// runtime and judged on held-out validation scenarios by the runtime's own
-// Planner, exactly as a vehicle would run it.
+// vehicles load (contract metadata, golden pair), checked as a vehicle checks
+// it (a model failing that is refused here: never written, never published),
+// written whole to models/actor_vNNNNNN.onnx and actor.onnx, and judged on
+// held-out validation scenarios by the runtime's own Planner.
 #include <cstdint>
 #include <map>
 #include <string>
