@@ -74,6 +74,8 @@ TEST(HostileConfig, EveryBadConfigIsOneClearLineAndExitTwo) {
       {"not_a_map", "- 1\n- 2\n", "expected a mapping"},
       {"syntax", "learner: [\n", ""},  // yaml-cpp's own words: checked for file:line below
       {"algo", "algo: ppo\n", "key 'algo': expected one of ddpg | td3"},
+      {"stop_cost", "reward:\n  stop_cost: -1\n", "key 'reward.stop_cost': -1 is outside [0, 100]"},
+      {"reward_typo", "reward:\n  colision: -100\n", "key 'reward.colision': unknown key"},
       {"order", "env:\n  obstacles_min: 3\n  obstacles_max: 1\n", "env.obstacles_max' : is below"},
   };
   for (const Case& c : cases) {

@@ -28,7 +28,9 @@ sim::Outcome stand_while_it_comes(const std::string& planner) {
   if (!env.ok()) return sim::Outcome::running;
   sim::StepResult r;
   for (int i = 0; i < 120 && r.outcome == sim::Outcome::running; ++i) r = env->step(0.0, 0.0);
-  if (r.outcome == sim::Outcome::collision) EXPECT_FALSE(env->contact()->ego_at_fault) << "the ego stood still";
+  if (r.outcome == sim::Outcome::collision) {
+    EXPECT_FALSE(env->contact()->ego_at_fault) << "the ego stood still";
+  }
   return r.outcome;
 }
 

@@ -151,7 +151,7 @@ TEST(ModelExport, AModelThatFailsItsOwnChecksIsNotWritten) {
   std::filesystem::create_directories(dir + "/models");
   ModelExportConfig cfg;
   cfg.out_dir = dir;
-  cfg.eval_episodes = 0;
+  // no validation scenes: export and checks only
   sim::Rng rng(5);
   learn::Mlp actor({cfg.spec.size(), 16, cfg.action.size()}, learn::Activation::relu, learn::Activation::tanh, rng);
   auto good = export_and_evaluate(cfg, actor, 1, 10, 100);

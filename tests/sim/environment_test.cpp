@@ -106,6 +106,22 @@ TEST(Environment, StoppedShortOfTheTargetTimesOut) {
   EXPECT_EQ(env->pose().x, 0.0);
 }
 
+// r^w: a stop costs stop_cost per step (eq. (3) alone pays 0 for standing in
+// front of an obstacle for ever); driving pays none.
+TEST(Environment, EveryStoppedStepCostsTheWaitingCost) {
+  EnvConfig cfg;
+  cfg.reward.stop_cost = 0.25;
+  auto env = Environment::create(straight_aisle(), cfg);
+  ASSERT_TRUE(env.ok());
+  const StepResult stopped = env->step(0.0, 0.0);
+  EXPECT_EQ(stopped.reward.wait, -0.25);
+  EXPECT_EQ(stopped.reward.zone, 0.0);
+  EXPECT_EQ(stopped.reward.total(), -0.25);
+  const StepResult driving = env->step(0.0, 0.5);
+  EXPECT_EQ(driving.reward.wait, 0.0);
+  EXPECT_GT(driving.reward.total(), 0.0);
+}
+
 TEST(Environment, ZoneClassesFollowEquation4) {
   Scenario s = straight_aisle();
   s.obstacles = {{{3.0, 0.0}, 0.3, {}}};

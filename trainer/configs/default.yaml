@@ -16,6 +16,13 @@ env:
   crossing_probability: 0.0  # chance of a person crossing the aisle ahead (0.8-1.3 m/s)
   cart_probability: 0.0      # chance of a slow cart ahead, along the aisle
 
+reward:                  # eq. (3) R = r^q + r^n + r^c + r^D, plus a waiting cost r^w (sim/reward.hpp)
+  tangent: 1.0           # w of r^q, progress along the path
+  normal: 1.0            # w of r^n, change of the distance to the path
+  collision: -100.0      # r^c
+  zone: 1.0              # w of r^D, eq. (4)
+  stop_cost: 0.5         # r^w per stopped step; 0 = eq. (3) as printed, which trains a policy to stand in front of obstacles
+
 learner:
   actor_hidden: [128, 128]
   critic_hidden: [128, 128]
@@ -40,6 +47,7 @@ run:
   export_every: 5000     # updates between ONNX exports (each also evaluated)
   checkpoint_every: 10000
   checkpoint_replay: false  # also store the replay buffer (440 MB at capacity)
-  eval_episodes: 50      # validation episodes per export (seed set 0 of `agv eval`, never trained on);
-                         # the best one is kept as OUT/best.onnx. Report on another set (agv eval --seed 1).
+  eval_episodes: 80      # validation episodes per export: seed set 0 of `agv eval` (never trained on), split evenly
+                         # over random-static, random-dynamic, crossing and narrow-passage; every timeout is a failure.
+                         # The best one is kept as OUT/best.onnx. Report on another set (agv eval --seed 1).
   sync_every: 500        # updates between actor snapshots for the workers

@@ -74,4 +74,16 @@ Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count
                                                                          "random-dynamic, narrow-passage, density-N, or a file)"};
 }
 
+std::vector<sim::Scenario> validation_mix(int episodes) {
+  const std::vector<std::string> suites{"random-static", "random-dynamic", "crossing", "narrow-passage"};
+  std::vector<sim::Scenario> out;
+  for (std::size_t i = 0; i < suites.size(); ++i) {
+    const int share = episodes / static_cast<int>(suites.size()) + (static_cast<int>(i) < episodes % static_cast<int>(suites.size()));
+    if (share == 0) continue;
+    auto part = make_suite(suites[i], share, 0);  // the random suites cannot fail
+    for (sim::Scenario& sc : *part) out.push_back(std::move(sc));
+  }
+  return out;
+}
+
 }  // namespace agv::eval

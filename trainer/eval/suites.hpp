@@ -19,4 +19,11 @@ std::vector<std::string> suite_names();
 // `count` applies to the random suites (default 500).
 Result<std::vector<sim::Scenario>> make_suite(const std::string& name_or_file, int count, std::uint64_t seed);
 
+// The trainer's validation set: `episodes` scenes of seed set 0 (never
+// trained on, never reported), split evenly over the random suites
+// (random-static, random-dynamic, crossing, narrow-passage), so an export is
+// selected for every kind of scene, not for the training distribution alone.
+// Crossing scenes need a wait and a restart; a timeout counts as a failure.
+std::vector<sim::Scenario> validation_mix(int episodes);
+
 }  // namespace agv::eval

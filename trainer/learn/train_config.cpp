@@ -17,7 +17,8 @@ std::string TrainConfig::describe() const {
   for (int h : learner.critic_hidden) o << h << ",";
   o << ";gamma=" << learner.gamma << ";tau=" << learner.tau << ";lr=" << learner.actor_lr << "," << learner.critic_lr
     << ";batch=" << learner.batch_size << ";buffer=" << buffer_size << ";warmup=" << warmup_steps
-    << ";ratio=" << inserts_per_update;
+    << ";ratio=" << inserts_per_update << ";reward=" << reward.w_tangent << "," << reward.w_normal << "," << reward.collision << ","
+    << reward.w_zone << "," << reward.stop_cost;
   return o.str();
 }
 
@@ -33,7 +34,7 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
   c.source = path;
   try {
     const YAML::Node root = YAML::Load(yaml_text);
-    const config::Section top(root, "", path, {"seed", "algo", "env", "learner", "noise", "run"});
+    const config::Section top(root, "", path, {"seed", "algo", "env", "reward", "learner", "noise", "run"});
     top.seed("seed", c.seed);
     std::string algo = "td3";
     top.text("algo", algo, {"ddpg", "td3"});
@@ -52,6 +53,14 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
       e.number("cart_probability", c.scenarios.cart_probability, 0.0, 1.0);
       if (c.scenarios.obstacles_max < c.scenarios.obstacles_min)
         e.fail(e.child("obstacles_max"), "env.obstacles_max", "is below env.obstacles_min");
+    }
+    if (top.has("reward")) {
+      const config::Section r(top.child("reward"), "reward", path, {"tangent", "normal", "collision", "zone", "stop_cost"});
+      r.number("tangent", c.reward.w_tangent, 0.0, 100.0);
+      r.number("normal", c.reward.w_normal, 0.0, 100.0);
+      r.number("collision", c.reward.collision, -10000.0, 0.0);
+      r.number("zone", c.reward.w_zone, 0.0, 100.0);
+      r.number("stop_cost", c.reward.stop_cost, 0.0, 100.0);
     }
     if (top.has("learner")) {
       const config::Section l(top.child("learner"), "learner", path,

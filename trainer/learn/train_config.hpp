@@ -6,6 +6,7 @@
 #include "agv/status.hpp"
 #include "learn/ddpg.hpp"
 #include "sim/random_scenario.hpp"
+#include "sim/reward.hpp"
 
 namespace agv::learn {
 
@@ -22,6 +23,7 @@ struct TrainConfig {
   std::uint64_t seed = 1;
   int envs_per_worker = 8;
   sim::RandomScenarioConfig scenarios;
+  sim::RewardConfig reward;
   LearnerConfig learner;
   std::size_t buffer_size = 1000000;
   long warmup_steps = 5000;
@@ -29,7 +31,7 @@ struct TrainConfig {
   NoiseConfig noise;
   long export_every = 5000, checkpoint_every = 10000;
   bool checkpoint_replay = false;
-  int eval_episodes = 50;
+  int eval_episodes = 80;
   long sync_every = 500;
   std::string source;  // the file it came from, for the model card
 

@@ -36,8 +36,8 @@ Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const le
     return Status{planner.status().code(), "version " + std::to_string(version) + " fails its own checks, not written: " + planner.status().message()};
   for (const std::string& path : {e.path, cfg.out_dir + "/actor.onnx"})
     if (Status s = files::write_file_atomic(path, e.onnx); !s.ok()) return s;
-  if (cfg.eval_episodes > 0) {
-    auto summary = eval::evaluate_model(*model, eval::evaluation_scenarios(cfg.validation, cfg.eval_episodes, 0), false);
+  if (!cfg.validation.empty()) {
+    auto summary = eval::evaluate_model(*model, cfg.validation, false);
     if (!summary.ok()) return Status{summary.status().code(), "validation of " + e.path + ": " + summary.status().message()};
     e.eval_success = summary->success_rate;
   }

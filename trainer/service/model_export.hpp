@@ -7,12 +7,13 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "agv/action.hpp"
 #include "agv/state_spec.hpp"
 #include "agv/status.hpp"
 #include "learn/mlp.hpp"
-#include "sim/random_scenario.hpp"
+#include "sim/scenario.hpp"
 
 namespace agv::service {
 
@@ -28,8 +29,9 @@ struct ModelExportConfig {
   std::string out_dir;
   StateSpec spec;
   ActionDecodeConfig action;
-  sim::RandomScenarioConfig validation;  // scenarios of the training distribution, seeds training never draws
-  int eval_episodes = 50;                // 0: no evaluation
+  // Held-out scenes every export is judged on (eval::validation_mix), empty:
+  // no evaluation. Every timeout counts as a failure.
+  std::vector<sim::Scenario> validation;
   std::map<std::string, std::string> metadata;  // algorithm, seed, ...
 };
 

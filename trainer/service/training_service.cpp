@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "eval/suites.hpp"
 #include "files/atomic_file.hpp"
 #include "learn/checkpoint.hpp"
 #include "learn/collector.hpp"
@@ -58,8 +59,8 @@ class Run {
     export_cfg_.out_dir = opts.out_dir;
     export_cfg_.spec = spec_;
     export_cfg_.action = action_;
-    export_cfg_.validation = cfg.scenarios;
-    export_cfg_.eval_episodes = cfg.eval_episodes;
+    export_cfg_.validation = eval::validation_mix(cfg.eval_episodes);
+    env_cfg_.reward = cfg.reward;
     export_cfg_.metadata = {{"agv.algorithm", cfg.learner.td3 ? "td3" : "ddpg"}, {"agv.seed", std::to_string(cfg.seed)}};
   }
 

@@ -46,7 +46,7 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
   for (const AgvSpec& a : sc.agvs) {
     auto p = build_global_path(a.path, sc.aisle_width, cfg);
     if (!p.ok()) return Status{p.status().code(), "agv path: " + p.status().message()};
-    env.agvs_.push_back({a.start, std::move(p).value(), a.speed});
+    env.agvs_.push_back({a.start, std::move(p).value(), a.speed, nullptr});
   }
   for (const ObstacleSpec& o : sc.obstacles) env.obstacles_.push_back({{o.position, o.radius}, o.motion, o.position});
 
@@ -198,6 +198,7 @@ StepResult Environment::step(double curvature, double speed) {
   // r^D scores the tentacle the AGV follows; a stopped AGV follows none (and
   // must not earn the "clear" bonus by standing still).
   r.reward.zone = speed > 0.0 ? w.w_zone * zone_reward(r.zone) : 0.0;
+  r.reward.wait = speed > 0.0 ? 0.0 : -w.stop_cost;
 
   const Pose2 before = pose_;
   const PathProjection p0 = path_.project(before.position());

@@ -7,6 +7,12 @@
 //   r^c  collision penalty (-100) on contact with an obstacle, an AGV or an edge
 //   r^D  eq. (4) for the chosen tentacle (zone_class.hpp), times w_zone; 0 while
 //        stopped (no tentacle is followed, so standing still earns nothing)
+//   r^w  not in the paper: -stop_cost for each step stopped. With eq. (3) alone
+//        a stop scores 0 while a step on a tentacle whose D_s touches something
+//        scores about -0.5, so a policy learns to stand in front of an obstacle
+//        for ever (every failure of the first shipped model was such a
+//        timeout). A wait now costs as much as an uncomfortable step, so it
+//        pays only while it avoids a collision.
 // The scaling by v dt keeps r^q and r^n comparable to r^D whatever the speed.
 namespace agv::sim {
 
@@ -15,6 +21,7 @@ struct RewardConfig {
   double w_normal = 1.0;
   double collision = -100.0;
   double w_zone = 1.0;
+  double stop_cost = 0.5;  // r^w per stopped step (0 = the paper's eq. (3) as printed)
 };
 
 struct RewardTerms {
@@ -22,9 +29,10 @@ struct RewardTerms {
   double normal = 0.0;     // r^n
   double collision = 0.0;  // r^c
   double zone = 0.0;       // r^D
-  double total() const { return tangent + normal + collision + zone; }
+  double wait = 0.0;       // r^w
+  double total() const { return tangent + normal + collision + zone + wait; }
   RewardTerms& operator+=(const RewardTerms& o) {
-    tangent += o.tangent, normal += o.normal, collision += o.collision, zone += o.zone;
+    tangent += o.tangent, normal += o.normal, collision += o.collision, zone += o.zone, wait += o.wait;
     return *this;
   }
 };
