@@ -23,6 +23,7 @@ add_library(agv_runtime
   src/onnx_engine/ops/concat.cpp
   src/onnx_engine/ops/transpose.cpp
   src/model_contract.cpp
+  src/model_self_test.cpp
   src/safety_shield.cpp
   src/planner.cpp
 )

@@ -18,6 +18,7 @@ if(AGV_BUILD_TRAINER)
   add_executable(agv_onnx_tests
     onnx/conformance_test.cpp
     onnx/model_test.cpp
+    onnx/self_test_test.cpp
     runtime/planner_test.cpp
   )
   target_link_libraries(agv_onnx_tests PRIVATE agv_runtime agv_export agv_files agv_alloc_counter onnx_proto GTest::gtest_main

@@ -80,7 +80,7 @@ agv_folder(agv_eval eval
 # Writing ONNX models (the trainer's export; also used by tests and benchmarks),
 # and reading ONNX tensor files (agv onnx run, conformance tests).
 agv_folder(agv_export export
-  SOURCES export/mlp_onnx.cpp export/actor_export.cpp export/tensor_file.cpp
+  SOURCES export/mlp_onnx.cpp export/actor_export.cpp export/golden_set.cpp export/tensor_file.cpp
   PUBLIC agv_nn agv_runtime
   PRIVATE onnx_proto protobuf::libprotobuf)
 

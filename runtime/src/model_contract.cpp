@@ -54,15 +54,11 @@ Result<std::vector<float>> parse_floats(const std::string& text) {
   return out;
 }
 
-namespace {
-
-Result<std::string> required(const CompiledModel& m, const char* key) {
+Result<std::string> required_metadata(const CompiledModel& m, const char* key) {
   const auto it = m.metadata().find(key);
   if (it == m.metadata().end()) return Status{StatusCode::invalid_argument, std::string("model metadata lacks '") + key + "'"};
   return it->second;
 }
-
-}  // namespace
 
 Status check_model_contract(const CompiledModel& model, const StateSpec& spec, const ActionDecodeConfig& action) {
   if (model.inputs().size() != 1 || model.outputs().size() != 1)
@@ -80,33 +76,11 @@ Status check_model_contract(const CompiledModel& model, const StateSpec& spec, c
                 {metadata_keys::tentacles, describe_tentacles(spec.tentacles)},
                 {metadata_keys::action_decode, action.describe()}};
   for (const auto& c : checks) {
-    auto theirs = required(model, c.key);
+    auto theirs = required_metadata(model, c.key);
     if (!theirs.ok()) return theirs.status();
     if (*theirs != c.ours)
       return {StatusCode::mismatch, std::string("model ") + c.key + " '" + *theirs + "' differs from this vehicle's '" + c.ours + "'"};
   }
-  return Status::Ok();
-}
-
-Status run_golden_self_test(const std::shared_ptr<const CompiledModel>& model, double tolerance) {
-  auto in_text = required(*model, metadata_keys::golden_input);
-  auto out_text = required(*model, metadata_keys::golden_output);
-  if (!in_text.ok()) return in_text.status();
-  if (!out_text.ok()) return out_text.status();
-  auto in = parse_floats(*in_text);
-  auto expected = parse_floats(*out_text);
-  if (!in.ok() || !expected.ok()) return {StatusCode::invalid_argument, "golden self-test pair does not parse"};
-  if (model->inputs().size() != 1 || model->outputs().size() != 1 ||
-      static_cast<std::int64_t>(in->size()) != model->inputs()[0].size() ||
-      static_cast<std::int64_t>(expected->size()) != model->outputs()[0].size())
-    return {StatusCode::mismatch, "golden self-test pair does not fit the model's input and output"};
-  Session session(model);
-  std::vector<float> out(expected->size());
-  if (Status s = session.run(*in, out); !s.ok()) return s;
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (!(std::abs(out[i] - (*expected)[i]) <= tolerance))
-      return {StatusCode::mismatch, "golden self-test failed at output " + std::to_string(i) + ": " + std::to_string(out[i]) +
-                                        " vs " + std::to_string((*expected)[i])};
   return Status::Ok();
 }
 

@@ -8,6 +8,7 @@ const char* to_string(ModelFault f) {
     case ModelFault::non_finite_weights: return "non_finite_weights";
     case ModelFault::contract_mismatch: return "contract_mismatch";
     case ModelFault::self_test_failed: return "self_test_failed";
+    case ModelFault::out_of_range: return "out_of_range";
   }
   return "unknown";
 }

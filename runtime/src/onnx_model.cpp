@@ -6,8 +6,11 @@
 
 #include <onnx/onnx_pb.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
+#include "agv/fnv1a.hpp"
 #include "onnx_engine/graph_builder.hpp"
 
 namespace agv {
@@ -121,6 +124,10 @@ Result<std::unique_ptr<Plan>, ModelError> compile(const onnx::ModelProto& model,
     if (graph.node_size() > opts.max_nodes)
       return fail(StatusCode::out_of_range, "graph", std::to_string(graph.node_size()) + " nodes exceed the limit");
     for (const auto& init : graph.initializer()) AGV_RETURN_IF_ERROR(add_initializer(g, init));
+    // The digest covers the initializers in file order, before any node adds
+    // constants: what an exporter wrote is what it can hash.
+    plan->parameter_digest = kFnv1aOffset;
+    for (const std::vector<float>& c : plan->constants) plan->parameter_digest = fnv1a64(std::span<const float>(c), plan->parameter_digest);
     for (const auto& in : graph.input()) AGV_RETURN_IF_ERROR(add_graph_input(g, in));
     for (int i = 0; i < graph.node_size(); ++i) AGV_RETURN_IF_ERROR(add_node(g, graph.node(i), i));
     for (const auto& out : graph.output()) {
@@ -151,6 +158,13 @@ const std::vector<TensorInfo>& CompiledModel::inputs() const { return plan_->inp
 const std::vector<TensorInfo>& CompiledModel::outputs() const { return plan_->outputs; }
 const std::vector<std::string>& CompiledModel::operators() const { return plan_->operators; }
 std::int64_t CompiledModel::parameter_count() const { return plan_->parameters; }
+std::uint64_t CompiledModel::parameter_digest() const { return plan_->parameter_digest; }
+float CompiledModel::max_abs_parameter() const {
+  float m = 0.0f;
+  for (const std::vector<float>& c : plan_->constants)
+    for (float x : c) m = std::max(m, std::abs(x));
+  return m;
+}
 const std::map<std::string, std::string>& CompiledModel::metadata() const { return plan_->metadata; }
 std::int64_t CompiledModel::ir_version() const { return plan_->ir_version; }
 std::int64_t CompiledModel::opset() const { return plan_->opset; }

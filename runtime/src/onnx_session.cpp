@@ -55,4 +55,35 @@ Status Session::run(std::span<const float> input, std::span<float> output) {
   return run(in, out);
 }
 
+namespace {
+
+bool squashes(onnx_rt::Activation a) { return a == onnx_rt::Activation::tanh || a == onnx_rt::Activation::sigmoid; }
+
+}  // namespace
+
+Status Session::run_unsquashed(std::span<const float> input, std::span<float> output) {
+  const onnx_rt::Plan& plan = model_->plan();
+  if (plan.steps.empty() || plan.output_ids.size() != 1) return run(input, output);
+  const onnx_rt::Step& last = plan.steps.back();
+  if (last.output != plan.output_ids[0]) return run(input, output);
+  const auto* act = std::get_if<onnx_rt::ActivationParams>(&last.params);
+  const auto* gemm = std::get_if<onnx_rt::GemmParams>(&last.params);
+  const bool squash_step = act && squashes(act->act);
+  const bool fused_squash = gemm && gemm->folded && squashes(gemm->fused.act);
+  if (!squash_step && !fused_squash) return run(input, output);
+  // Run every step but the last, then the last one without its squashing.
+  if (Status s = run(input, output); !s.ok()) return s;  // checks sizes, fills the intermediates
+  if (squash_step) {
+    const float* pre = values_[last.inputs[0]];
+    std::copy(pre, pre + output.size(), output.begin());
+    return Status::Ok();
+  }
+  onnx_rt::Step plain = last;
+  std::get<onnx_rt::GemmParams>(plain.params).fused = {};
+  plain.kernel(plan, plain, values_);
+  const float* pre = values_[last.output];
+  std::copy(pre, pre + output.size(), output.begin());
+  return Status::Ok();
+}
+
 }  // namespace agv

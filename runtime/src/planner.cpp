@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "agv/model_contract.hpp"
+#include "agv/model_self_test.hpp"
 
 namespace agv {
 namespace {
@@ -17,8 +18,8 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
   AGV_RETURN_IF_ERROR(cfg.spec.validate());
   AGV_RETURN_IF_ERROR(cfg.action.validate());
   if (Status s = check_model_contract(*model, cfg.spec, cfg.action); !s.ok()) return ModelError(s, ModelFault::contract_mismatch);
-  if (cfg.require_golden_self_test)
-    if (Status s = run_golden_self_test(model); !s.ok()) return ModelError(s, ModelFault::self_test_failed);
+  if (cfg.require_self_test)
+    if (auto t = run_model_self_test(model, cfg.self_test); !t.ok()) return t.error();
   return Planner(std::move(model), cfg);
 }
 

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "agv/fnv1a.hpp"
+
 namespace agv {
 namespace {
 
@@ -58,14 +60,7 @@ std::string StateSpec::describe() const {
   return d;
 }
 
-std::uint64_t StateSpec::hash() const {
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64
-  for (unsigned char c : describe()) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
+std::uint64_t StateSpec::hash() const { return fnv1a64(describe()); }
 
 std::string hash_to_hex(std::uint64_t h) {
   char buf[24];

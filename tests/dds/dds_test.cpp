@@ -2,6 +2,8 @@
 // update, the model slot under concurrent swaps, and real Cyclone DDS
 // participants on loopback (a random domain per test).
 #include <gtest/gtest.h>
+
+#include <cstring>
 #include <onnx/onnx_pb.h>
 #include <unistd.h>
 
@@ -140,11 +142,36 @@ TEST(PolicyVerifier, RefusesEveryKindOfBadUpdate) {
   onnx::ModelProto p;
   ASSERT_TRUE(p.ParseFromString(bytes));
   for (auto& m : *p.mutable_metadata_props())
-    if (m.key() == "agv.golden_output") m.set_value("0.9,0.9,0.9,0.9");
+    if (m.key() == "agv.golden_logits") m.set_value("0.9,0.9,0.9,0.9");
   std::string bad_golden;
   p.SerializeToString(&bad_golden);
-  const PolicyMessage golden = *sign_policy("agv_actor", 9, as_bytes(bad_golden), *k.trusted, spec);
+  const PolicyMessage golden = *sign_policy("agv_actor", 5, as_bytes(bad_golden), *k.trusted, spec);
   EXPECT_EQ(rejection(verify_policy(golden, 1, v)), RejectReason::self_test_failed);
+
+  // Signed by the trusted key, and broken before signing: a huge finite
+  // weight, or one flipped bit in a weight.
+  for (const float changed : {3.4e38f, 0.0f}) {
+    onnx::ModelProto q;
+    ASSERT_TRUE(q.ParseFromString(bytes));
+    float* w = reinterpret_cast<float*>(q.mutable_graph()->mutable_initializer(1)->mutable_raw_data()->data());  // fc0.bias
+    if (changed != 0.0f) {
+      w[1] = changed;
+    } else {
+      std::uint32_t b;
+      std::memcpy(&b, &w[1], 4);
+      b ^= 1u << 3;
+      std::memcpy(&w[1], &b, 4);
+    }
+    std::string broken;
+    q.SerializeToString(&broken);
+    const PolicyMessage m = *sign_policy("agv_actor", 5, as_bytes(broken), *k.trusted, spec);
+    EXPECT_EQ(rejection(verify_policy(m, 1, v)), RejectReason::self_test_failed) << changed;
+  }
+
+  // A header version that is not the model's own (a careless push, or a
+  // replay of an old model under a new number).
+  const PolicyMessage renumbered = *sign_policy("agv_actor", 9, as_bytes(bytes), *k.trusted, spec);
+  EXPECT_EQ(rejection(verify_policy(renumbered, 1, v)), RejectReason::bad_version);
 
   VerifierConfig small = v;
   small.max_model_bytes = 100;

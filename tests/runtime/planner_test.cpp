@@ -181,7 +181,7 @@ TEST(Planner, RefusesModelsThatDoNotMatch) {
   EXPECT_NE(wrong_hash.status().message().find("agv.state_spec_hash"), std::string::npos);
   auto wrong_fan = Planner::create(with_metadata(a, metadata_keys::tentacles, "r_min=0.5;rho=1.6;n=9"), cfg);
   EXPECT_EQ(wrong_fan.status().code(), StatusCode::mismatch);
-  auto wrong_golden = Planner::create(with_metadata(a, metadata_keys::golden_output, "0.5,0.5,0.5,0.5"), cfg);
+  auto wrong_golden = Planner::create(with_metadata(a, metadata_keys::golden_logits, "0.5,0.5,0.5,0.5"), cfg);
   EXPECT_EQ(wrong_golden.status().code(), StatusCode::mismatch);
   EXPECT_NE(wrong_golden.status().message().find("golden"), std::string::npos);
   // Another vehicle configuration: a different spec.

@@ -73,8 +73,8 @@ TEST(Trainer, ExportsModelsTheRuntimeAcceptsAndReproduces) {
   EXPECT_EQ(s.last.version, 2);
   auto model = CompiledModel::load_file(d + "/actor.onnx");
   ASSERT_TRUE(model.ok()) << model.status().to_string();
-  // The golden pair is the trainer's own forward pass: the runtime matches it within 1e-5.
-  EXPECT_TRUE(run_golden_self_test(*model, 1e-5).ok());
+  // The golden set is the trainer's own forward pass: the runtime reproduces it.
+  EXPECT_TRUE(run_model_self_test(*model).ok());
   EXPECT_EQ((*model)->metadata().at(metadata_keys::training_step), "100");
   EXPECT_EQ((*model)->metadata().at("agv.algorithm"), "td3");
   EXPECT_TRUE(Planner::create(*model, PlannerConfig{}).ok());

@@ -14,10 +14,13 @@ CYCLONEDDS_URI="file://$work/sec/vehicle-1.xml" "$agv" vehicle --scenario paper-
   --seconds 12 --realtime --json > "$work/secure_vehicle.jsonl" 2>&1 &
 CYCLONEDDS_URI="$plain" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
   --seconds 12 --realtime --json > "$work/plain_vehicle.jsonl" 2>&1 &
+# The shipped model renumbered (vehicles only take versions above their own).
+"$agv" onnx stamp "$src/models/agv_actor.onnx" --out "$work/v500.onnx" --version 500 >/dev/null
+"$agv" onnx stamp "$src/models/agv_actor.onnx" --out "$work/v600.onnx" --version 600 >/dev/null
 sleep 2
 # The intruder: no identity, but a validly signed model.
-CYCLONEDDS_URI="$plain" "$agv" push "$src/models/agv_actor.onnx" --key "$work/k.key" --domain $domain --version 500 --wait 2 >/dev/null
-CYCLONEDDS_URI="file://$work/sec/trainer.xml" "$agv" push "$src/models/agv_actor.onnx" --key "$work/k.key" --domain $domain \
+CYCLONEDDS_URI="$plain" "$agv" push "$work/v500.onnx" --key "$work/k.key" --domain $domain --version 500 --wait 2 >/dev/null
+CYCLONEDDS_URI="file://$work/sec/trainer.xml" "$agv" push "$work/v600.onnx" --key "$work/k.key" --domain $domain \
   --version 600 --wait 3 >/dev/null
 wait
 echo "secure vehicle:"; grep -v '"episode"' "$work/secure_vehicle.jsonl"

@@ -21,7 +21,8 @@ sleep 1
   --publish-key "$work/trainer.key" --domain "$domain" >/dev/null 2>&1
 # An update signed by a key the vehicle does not trust.
 # ... and agv push says it was not taken (exit 1).
-if "$agv" push "$work/run/actor.onnx" --key "$work/intruder.key" --domain "$domain" --version 1000 --wait 1 >/dev/null 2>&1; then
+"$agv" onnx stamp "$work/run/actor.onnx" --out "$work/v1000.onnx" --version 1000 >/dev/null
+if "$agv" push "$work/v1000.onnx" --key "$work/intruder.key" --domain "$domain" --wait 1 >/dev/null 2>&1; then
   echo "the vehicle took an update signed by an untrusted key"; exit 1
 fi
 sleep 2

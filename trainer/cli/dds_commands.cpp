@@ -20,6 +20,7 @@
 #include "agv/dds/policy_subscriber.hpp"
 #include "agv/dds/topics.hpp"
 #include "agv/model_contract.hpp"
+#include "agv/model_self_test.hpp"
 #include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
 #include "cli/errors.hpp"
@@ -108,17 +109,26 @@ int run_push(const PushArgs& a) {
   auto model = CompiledModel::load_bytes(dds::as_bytes(*bytes));
   if (!model.ok()) return fail("push", Status{model.status().code(), a.model + ": " + model.status().message()});
   const auto& meta = (*model)->metadata();
-  // The version: --version, else the model's own; either way in [1, 2^53 - 1].
+  // The version is the model's own agv.model_version, in [1, 2^53 - 1];
+  // --version, when given, must agree with it (vehicles refuse a header that
+  // differs from its model): renumbering a model is `agv onnx stamp --version`.
   auto declared = model_version_of(**model);
   if (!declared.ok()) return fail("push", Status{declared.status().code(), a.model + ": " + declared.status().message()});
-  std::uint64_t version = *declared;
+  if (*declared == 0)
+    return fail("push", {StatusCode::invalid_argument, a.model + " has no " + std::string(metadata_keys::model_version) +
+                                                           "; give it one with agv onnx stamp --version N"});
+  const std::uint64_t version = *declared;
   if (!a.version.empty()) {
     auto given = parse_model_version(a.version);
     if (!given.ok()) return fail("push", Status{given.status().code(), "--version: " + given.status().message()});
-    version = *given;
+    if (*given != version)
+      return fail("push", {StatusCode::mismatch, "--version " + a.version + " differs from the model's " + metadata_keys::model_version +
+                                                     " " + std::to_string(version) + "; renumber it with agv onnx stamp --version " + a.version});
   }
-  if (version == 0)
-    return fail("push", {StatusCode::invalid_argument, std::string("the model has no ") + metadata_keys::model_version + "; pass --version"});
+  // The self-test a vehicle runs, here first: a broken model is not published.
+  if (auto t = run_model_self_test(*model); !t.ok())
+    return fail("push", Status{t.error().code(), a.model + " fails its self-test (" + to_string(t.error().fault) + "), not published: " +
+                                                     t.error().message()});
   // The header claims the spec the model itself declares; vehicles compare it with theirs.
   const auto spec_hash = meta.find(metadata_keys::state_spec_hash);
   if (spec_hash == meta.end())
@@ -272,7 +282,7 @@ Runner add_push_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("push", "Publish an ONNX actor to vehicles over DDS, signed");
   sub->add_option("model", args->model, "ONNX actor")->required()->check(CLI::ExistingFile);
   sub->add_option("--key", args->key, "Private key (agv keygen)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--version", args->version, "Model version in [1, 2^53 - 1] (default: the model's agv.model_version)");
+  sub->add_option("--version", args->version, "Expected model version: must equal the model's agv.model_version (a check, not a renumbering)");
   sub->add_option("--model-id", args->model_id, "Model line (the DDS instance key)");
   sub->add_option("--domain", args->domain, "DDS domain id (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
   sub->add_option("--wait", args->wait, "Seconds to wait for vehicles to take it, and to linger after writing")

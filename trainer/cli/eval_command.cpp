@@ -116,7 +116,7 @@ int run_eval(const EvalArgs& a) {
     auto factory = eval::planner_factory(planners[i], model);
     if (!factory.ok()) return fail(factory.status());
     std::vector<eval::EpisodeRecord> records;
-    auto summary = eval::evaluate(*factory, scenarios, {}, single ? &records : nullptr, single ? 30 : 0);
+    auto summary = eval::evaluate(*factory, scenarios, {}, single ? &records : nullptr, {.fan_every = single ? 30 : 0});
     if (!summary.ok()) return fail(summary.status());
     nlohmann::json j = summary_json(*summary);
     if (single) {

@@ -36,7 +36,7 @@ Status paper_figure(const std::string& suite, const std::string& path, const std
     auto factory = eval::planner_factory(names[i], model);
     if (!factory.ok()) return factory.status();
     std::vector<eval::EpisodeRecord> records;
-    auto s = eval::evaluate(*factory, *scenarios, {}, &records, 35);
+    auto s = eval::evaluate(*factory, *scenarios, {}, &records, {.fan_every = 35});
     if (!s.ok()) return s.status();
     layers.push_back({names[i] + " (" + sim::to_string(records[0].outcome) + ")", records[0].trajectory, viz::layer_color(static_cast<int>(i))});
     if (i == 0) fans = records[0].fans;

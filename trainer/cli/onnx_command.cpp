@@ -1,12 +1,22 @@
-// agv onnx check MODEL | agv onnx run MODEL --input a.pb ... [--expect b.pb ...]
+// agv onnx check MODEL [--contract] | agv onnx run MODEL --input a.pb ... [--expect b.pb ...]
+// agv onnx stamp MODEL --out FILE [--version N] [--force]
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "agv/onnx_model.hpp"
-#include "export/tensor_file.hpp"
+#include "agv/model_contract.hpp"
+#include "agv/planner.hpp"
+#include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
 #include "cli/errors.hpp"
+#include "eval/evaluation.hpp"
+#include "eval/suites.hpp"
+#include "export/actor_export.hpp"
+#include "export/tensor_file.hpp"
+#include "files/atomic_file.hpp"
+#include "files/small_file.hpp"
+#include "sim/environment.hpp"
 
 namespace agv::cli {
 namespace {
@@ -16,7 +26,19 @@ struct OnnxArgs {
   std::vector<std::string> inputs, expects;
   double rtol = 1e-3, atol = 1e-5;
   bool json = false;
+  bool contract = false;
+  std::string out;
+  std::string version;
+  bool force = false;
 };
+
+// What a vehicle with the simulator's sensor and the default action decode
+// checks before a model drives: the contract, then the self-test.
+PlannerConfig vehicle_checks() {
+  PlannerConfig cfg;
+  cfg.spec = sim::state_spec_for(sim::EnvConfig{});
+  return cfg;
+}
 
 int fail(const Status& s) { return cli::fail("onnx", s); }
 
@@ -24,11 +46,26 @@ nlohmann::json info_json(const TensorInfo& t) { return {{"name", t.name}, {"shap
 
 int run_check(const OnnxArgs& a) {
   auto model = CompiledModel::load_file(a.model);
-  if (!model.ok()) return fail(model.status());
+  if (!model.ok()) {
+    if (a.json) std::cout << nlohmann::json{{"valid", false}, {"reason", to_string(model.error().fault)}, {"error", model.error().message()}}.dump() << "\n";
+    return fail(model.status());
+  }
   const CompiledModel& m = **model;
+  nlohmann::json checks;
+  if (a.contract) {
+    auto planner = Planner::create(*model, vehicle_checks());
+    if (!planner.ok()) {
+      if (a.json) std::cout << nlohmann::json{{"valid", false}, {"reason", to_string(planner.error().fault)}, {"error", planner.error().message()}}.dump() << "\n";
+      else std::fprintf(stderr, "agv onnx: %s refused (%s): %s\n", a.model.c_str(), to_string(planner.error().fault), planner.error().message().c_str());
+      return 1;
+    }
+    const SelfTestReport r = *run_model_self_test(*model);
+    checks = {{"contract", true}, {"golden_pairs", r.golden_pairs}, {"worst_error", r.worst_error}, {"max_abs_parameter", r.max_abs_parameter}};
+  }
   if (a.json) {
     nlohmann::json j;
     j["valid"] = true;
+    if (a.contract) j["checks"] = checks;
     j["ir_version"] = m.ir_version();
     j["opset"] = m.opset();
     for (const auto& t : m.inputs()) j["inputs"].push_back(info_json(t));
@@ -51,6 +88,9 @@ int run_check(const OnnxArgs& a) {
   std::printf("  operators:");
   for (const auto& op : m.operators()) std::printf(" %s", op.c_str());
   std::printf("\n  parameters: %lld\n", static_cast<long long>(m.parameter_count()));
+  if (a.contract)
+    std::printf("  contract: matches this vehicle; self-test: %d golden pairs reproduced (worst %.2g before squashing), max |weight| %.3g\n",
+                checks["golden_pairs"].get<int>(), checks["worst_error"].get<double>(), checks["max_abs_parameter"].get<double>());
   for (const auto& [k, v] : m.metadata())
     std::printf("  metadata %s = %s\n", k.c_str(), v.size() > 60 ? (v.substr(0, 57) + "...").c_str() : v.c_str());
   return 0;
@@ -119,6 +159,55 @@ int run_run(const OnnxArgs& a) {
   return match ? 0 : 1;
 }
 
+// Re-exports an MLP with today's contract and self-test metadata (for models
+// trained elsewhere, or exported before the self-test had a golden set).
+int run_stamp(const OnnxArgs& a) {
+  if (std::filesystem::exists(a.out) && !a.force)
+    return fail({StatusCode::invalid_argument, "'" + a.out + "' exists; give --force to replace it"});
+  auto bytes = files::read_small_file(a.model, LoadOptions{}.max_model_bytes);
+  if (!bytes.ok()) return fail(bytes.status());
+  auto mlp = exporter::mlp_from_onnx(*bytes);
+  if (!mlp.ok()) return fail({mlp.status().code(), a.model + ": " + mlp.status().message()});
+  const PlannerConfig vehicle = vehicle_checks();
+  exporter::ActorExport e;
+  e.layers = mlp->layers;
+  const auto meta = [&](const char* key) { return mlp->metadata.count(key) ? mlp->metadata.at(key) : std::string(); };
+  const std::string version = a.version.empty() ? meta(metadata_keys::model_version) : a.version;
+  auto v = parse_model_version(version.empty() ? "1" : version);
+  if (!v.ok()) return fail(v.status());
+  e.model_version = static_cast<std::int64_t>(*v);
+  e.training_step = std::atoll(meta(metadata_keys::training_step).c_str());
+  for (const auto& [k, val] : mlp->metadata)
+    if (k.rfind("agv.golden", 0) != 0 && k != metadata_keys::parameter_digest && k != metadata_keys::max_abs_parameter) e.extra_metadata[k] = val;
+  // Twice: with synthetic golden states, then with states of real scenes,
+  // the first export driving the validation mix (seed set 0), a state every
+  // 4 steps, so the golden set covers the units real scenes use.
+  auto first = exporter::export_actor(e);
+  if (!first.ok()) return fail(first.status());
+  auto drafted = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(first->data()), first->size()});
+  if (!drafted.ok()) return fail(drafted.status());
+  auto factory = eval::planner_factory("drl", *drafted);
+  if (!factory.ok()) return fail(factory.status());
+  std::vector<eval::EpisodeRecord> records;
+  if (auto s = eval::evaluate(*factory, eval::validation_mix(40), {}, &records, {.state_every = 4}); !s.ok()) return fail(s.status());
+  std::vector<float> flat;
+  for (const auto& r : records) flat.insert(flat.end(), r.states.begin(), r.states.end());
+  const Eigen::Index size = vehicle.spec.size();
+  e.probe_states = Eigen::Map<const Eigen::MatrixXf>(flat.data(), size, static_cast<Eigen::Index>(flat.size()) / size);
+  auto out = exporter::export_actor(e);
+  if (!out.ok()) return fail(out.status());
+  // What a vehicle will check, before the file exists.
+  auto model = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(out->data()), out->size()});
+  if (!model.ok()) return fail(model.status());
+  if (auto planner = Planner::create(*model, vehicle); !planner.ok()) return fail(planner.status());
+  if (Status s = files::write_file_atomic(a.out, *out); !s.ok()) return fail(s);
+  const auto& md = (*model)->metadata();
+  std::printf("wrote %s: version %llu, %s golden pairs (%s hidden units uncovered), parameter digest %s\n", a.out.c_str(),
+              static_cast<unsigned long long>(*v), md.at(metadata_keys::golden_pairs).c_str(),
+              md.at(metadata_keys::golden_uncovered_units).c_str(), md.at(metadata_keys::parameter_digest).c_str());
+  return 0;
+}
+
 }  // namespace
 
 Runner add_onnx_command(CLI::App& app) {
@@ -128,6 +217,9 @@ Runner add_onnx_command(CLI::App& app) {
   CLI::App* check = sub->add_subcommand("check", "Validate a model: inputs, outputs, operators, parameter count");
   check->add_option("model", args->model, "ONNX model file")->required();
   check->add_flag("--json", args->json, "Print one JSON object");
+  check->add_flag("--contract", args->contract,
+                  "Also run a vehicle's checks: the contract (state spec, tentacles, action decode) and the self-test "
+                  "(parameter digest and bounds, golden set); exit 1 with the reason when refused");
   CLI::App* run = sub->add_subcommand("run", "Run a model on serialized TensorProto inputs (the ONNX node-test layout)");
   run->add_option("model", args->model, "ONNX model file")->required();
   run->add_option("--input", args->inputs, "input_K.pb, one per graph input in order")->required();
@@ -135,7 +227,12 @@ Runner add_onnx_command(CLI::App& app) {
   run->add_option("--rtol", args->rtol, "relative tolerance")->check(CLI::NonNegativeNumber);
   run->add_option("--atol", args->atol, "absolute tolerance")->check(CLI::NonNegativeNumber);
   run->add_flag("--json", args->json, "Print one JSON object");
-  return [args, check] { return check->parsed() ? run_check(*args) : run_run(*args); };
+  CLI::App* stamp = sub->add_subcommand("stamp", "Re-export an MLP with the contract and self-test metadata a vehicle checks");
+  stamp->add_option("model", args->model, "ONNX model file (a Gemm + activation chain)")->required();
+  stamp->add_option("--out", args->out, "Where to write the stamped model")->required();
+  stamp->add_option("--version", args->version, "agv.model_version of the new file (default: the model's own, else 1)");
+  stamp->add_flag("--force", args->force, "Replace --out if it exists");
+  return [args, check, stamp] { return check->parsed() ? run_check(*args) : stamp->parsed() ? run_stamp(*args) : run_run(*args); };
 }
 
 }  // namespace agv::cli

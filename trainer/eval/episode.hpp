@@ -27,10 +27,12 @@ struct EpisodeRecord {
   std::vector<double> decision_us;          // time of each policy decision
   sim::RewardTerms reward;
   std::vector<FanSnapshot> fans;
+  std::vector<float> states;  // every state_every-th state, one after the other
 };
 
 struct EpisodeOptions {
-  int fan_every = 0;  // record the fan every this many steps (0: never)
+  int fan_every = 0;    // record the fan every this many steps (0: never)
+  int state_every = 0;  // record the state every this many steps (0: never)
 };
 
 EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, StateBuilder& builder,

@@ -161,7 +161,7 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
 }
 
 Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios, const sim::EnvConfig& env_cfg,
-                             std::vector<EpisodeRecord>* records, int fan_every) {
+                             std::vector<EpisodeRecord>* records, const EpisodeOptions& opts) {
   const StateSpec spec = sim::state_spec_for(env_cfg);
   std::vector<EpisodeMetrics> episodes;
   std::vector<double> decisions;
@@ -173,7 +173,7 @@ Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector
     if (!policy.ok()) return policy.status();
     const sim::Environment initial = *env;
     StateBuilder builder(spec);
-    EpisodeRecord rec = run_episode(*env, **policy, builder, {fan_every});
+    EpisodeRecord rec = run_episode(*env, **policy, builder, opts);
     episodes.push_back(measure(initial, rec));
     decisions.insert(decisions.end(), rec.decision_us.begin(), rec.decision_us.end());
     if (records) records->push_back(std::move(rec));

@@ -66,7 +66,7 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
 // Runs a fresh policy on each scenario; `records` (optional) receives each episode.
 Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios,
                              const sim::EnvConfig& env_cfg = {}, std::vector<EpisodeRecord>* records = nullptr,
-                             int fan_every = 0);
+                             const EpisodeOptions& opts = {});
 
 // The scenarios `agv eval --scenario random` uses: seeds from 2^40 up, a
 // range training never draws from (training seeds are below 2^32).

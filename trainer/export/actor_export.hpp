@@ -1,8 +1,9 @@
 #pragma once
 // Exports an actor network as the ONNX file vehicles load: the MLP plus the
 // contract metadata (state-spec hash, tentacles, action decode, version,
-// training step) and a golden input/output pair computed by the trainer's
-// own forward pass, which the vehicle reproduces before trusting the model.
+// training step), the self-test's golden set (export/golden_set.hpp) computed
+// by the trainer's own forward pass, the parameter digest and bound, which the
+// vehicle checks before trusting the model (agv/model_self_test.hpp).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,10 +21,8 @@ struct ActorExport {
   std::int64_t model_version = 1;
   std::int64_t training_step = 0;
   std::map<std::string, std::string> extra_metadata;  // e.g. algorithm, seed
+  Eigen::MatrixXf probe_states;  // candidate golden states (state size x M), e.g. from replay; may be empty
 };
-
-// A fixed, non-trivial state vector for the golden pair.
-Eigen::VectorXf golden_state(int size);
 
 Result<std::string> export_actor(const ActorExport& a);
 

@@ -28,13 +28,17 @@ void activate(Activation a, Eigen::MatrixBase<Derived>& z) {
   }
 }
 
+inline bool squashes(Activation a) { return a == Activation::tanh || a == Activation::sigmoid; }
+
 // The reference forward pass of one state (float, Eigen): what golden outputs
-// are computed with.
-inline Eigen::VectorXf forward(const std::vector<DenseLayer>& layers, const Eigen::VectorXf& x) {
+// are computed with. `squash_last` false leaves out a final tanh or sigmoid,
+// as the runtime's Session::run_unsquashed does (the self-test's logits).
+inline Eigen::VectorXf forward(const std::vector<DenseLayer>& layers, const Eigen::VectorXf& x, bool squash_last = true) {
   Eigen::VectorXf h = x;
-  for (const DenseLayer& L : layers) {
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const DenseLayer& L = layers[i];
     h = L.weight * h + L.bias;
-    activate(L.activation, h);
+    if (squash_last || i + 1 < layers.size() || !squashes(L.activation)) activate(L.activation, h);
   }
   return h;
 }

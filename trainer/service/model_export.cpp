@@ -11,7 +11,7 @@
 namespace agv::service {
 
 Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const learn::Mlp& actor, long version, long updates,
-                                          std::uint64_t env_steps) {
+                                          std::uint64_t env_steps, const Eigen::MatrixXf& probe_states) {
   exporter::ActorExport a;
   a.layers = actor.to_dense();
   a.spec = cfg.spec;
@@ -20,6 +20,7 @@ Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const le
   a.training_step = updates;
   a.extra_metadata = cfg.metadata;
   a.extra_metadata["agv.env_steps"] = std::to_string(env_steps);
+  a.probe_states = probe_states;
   auto bytes = exporter::export_actor(a);
   if (!bytes.ok()) return Status{bytes.status().code(), "export of version " + std::to_string(version) + ": " + bytes.status().message()};
   char name[64];

@@ -36,8 +36,9 @@ struct ModelExportConfig {
 };
 
 // Version `version` of `actor` after `updates` learner updates and
-// `env_steps` environment steps.
+// `env_steps` environment steps; `probe_states` (state size x M, e.g. from the
+// replay buffer) are the candidates for its golden set.
 Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const learn::Mlp& actor, long version, long updates,
-                                          std::uint64_t env_steps);
+                                          std::uint64_t env_steps, const Eigen::MatrixXf& probe_states = {});
 
 }  // namespace agv::service

@@ -235,8 +235,14 @@ class Run {
       diverged_ = "a non-finite actor weight at update " + std::to_string(learner_.updates());
       return;
     }
+    // Golden-set candidates: states the policy meets, from the replay buffer
+    // (a stream of its own per export, so exports never change the learner's
+    // draws and a resumed run picks the same ones).
+    learn::Batch probe;
+    sim::Rng probe_rng(cfg_.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(exports_ + 1)));
+    if (replay_.size() > 0) replay_.sample(512, probe_rng, probe);
     auto e = export_and_evaluate(export_cfg_, learner_.actor(), opts_.version_base + ++exports_, learner_.updates(),
-                                 limiter_.inserts());
+                                 limiter_.inserts(), probe.s);
     if (!e.ok()) {
       report(e.status());
       return;

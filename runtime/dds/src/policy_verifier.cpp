@@ -16,6 +16,7 @@ const char* to_string(RejectReason r) {
     case RejectReason::invalid_model: return "invalid_model";
     case RejectReason::non_finite_weights: return "non_finite_weights";
     case RejectReason::self_test_failed: return "self_test_failed";
+    case RejectReason::out_of_range: return "out_of_range";
   }
   return "unknown";
 }
@@ -28,6 +29,7 @@ RejectReason reason_for(ModelFault f) {
     case ModelFault::non_finite_weights: return RejectReason::non_finite_weights;
     case ModelFault::contract_mismatch: return RejectReason::spec_mismatch;
     case ModelFault::self_test_failed: return RejectReason::self_test_failed;
+    case ModelFault::out_of_range: return RejectReason::out_of_range;
   }
   return RejectReason::invalid_model;
 }
@@ -56,11 +58,15 @@ VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_versi
   opts.max_model_bytes = cfg.max_model_bytes;
   auto model = CompiledModel::load_bytes(msg.onnx, opts);
   if (!model.ok()) return Rejection{reason_for(model.error().fault), model.error().message()};
-  if (auto declared = model_version_of(**model); !declared.ok()) return Rejection{RejectReason::bad_version, declared.status().message()};
-  // The contract and the golden self-test, once, inside the Planner; a
-  // pushed model always takes the self-test, whatever the local config says.
+  auto declared = model_version_of(**model);
+  if (!declared.ok()) return Rejection{RejectReason::bad_version, declared.status().message()};
+  if (*declared != h.version)  // a header that disagrees with its model is a careless push, or a replay under another number
+    return Rejection{RejectReason::bad_version, "header version " + std::to_string(h.version) + " differs from the model's own " +
+                                                    metadata_keys::model_version + " " + std::to_string(*declared)};
+  // The contract and the self-test, once, inside the Planner; a pushed
+  // model always takes the self-test, whatever the local config says.
   PlannerConfig checked = cfg.planner;
-  checked.require_golden_self_test = true;
+  checked.require_self_test = true;
   auto planner = Planner::create(*model, checked);
   if (!planner.ok()) return Rejection{reason_for(planner.error().fault), planner.error().message()};
   return std::make_unique<SlotEntry>(SlotEntry{h.version, *model, std::move(planner).value(), 0});

@@ -20,8 +20,13 @@ inline constexpr const char* tentacles = "agv.tentacles";              // descri
 inline constexpr const char* action_decode = "agv.action_decode";      // ActionDecodeConfig::describe()
 inline constexpr const char* model_version = "agv.model_version";      // decimal, increasing
 inline constexpr const char* training_step = "agv.training_step";      // decimal
-inline constexpr const char* golden_input = "agv.golden_input";        // comma-separated floats
-inline constexpr const char* golden_output = "agv.golden_output";      // the model's output for it
+// The self-test (agv/model_self_test.hpp):
+inline constexpr const char* golden_pairs = "agv.golden_pairs";        // N, decimal
+inline constexpr const char* golden_states = "agv.golden_states";      // N states, comma-separated floats, one after the other
+inline constexpr const char* golden_logits = "agv.golden_logits";      // the outputs before a final tanh/sigmoid, likewise
+inline constexpr const char* golden_uncovered_units = "agv.golden_uncovered_units";  // "U of H": hidden units no golden state activates
+inline constexpr const char* parameter_digest = "agv.parameter_digest";  // hash_to_hex(CompiledModel::parameter_digest())
+inline constexpr const char* max_abs_parameter = "agv.max_abs_parameter";  // the largest |weight| at export
 }  // namespace metadata_keys
 
 // Model versions are whole numbers in [1, kMaxModelVersion] (2^53 - 1, exact
@@ -33,6 +38,9 @@ Result<std::uint64_t> parse_model_version(const std::string& text);
 // The model's agv.model_version, 0 when it has none; an unreadable one is an error.
 Result<std::uint64_t> model_version_of(const CompiledModel& model);
 
+// The value of a metadata key, or invalid_argument "model metadata lacks 'KEY'".
+Result<std::string> required_metadata(const CompiledModel& model, const char* key);
+
 std::string describe_tentacles(const TentacleFamily& f);
 std::string format_floats(std::span<const float> values);
 Result<std::vector<float>> parse_floats(const std::string& text);
@@ -41,9 +49,5 @@ Result<std::vector<float>> parse_floats(const std::string& text);
 // configuration or action decode do not match ours (mismatch), or that lacks
 // the metadata to tell (invalid_argument).
 Status check_model_contract(const CompiledModel& model, const StateSpec& spec, const ActionDecodeConfig& action);
-
-// Runs the golden input stored in the metadata and compares with the golden
-// output (|a - b| <= tolerance). A model without the pair fails.
-Status run_golden_self_test(const std::shared_ptr<const CompiledModel>& model, double tolerance = 1e-5);
 
 }  // namespace agv

@@ -11,7 +11,8 @@ enum class ModelFault {
   invalid_model,       // does not parse, or fails validation
   non_finite_weights,  // a NaN or inf among the initializers or constants
   contract_mismatch,   // sizes or contract metadata differ from the vehicle's
-  self_test_failed,    // the stored golden pair does not reproduce
+  self_test_failed,    // digest or golden set do not reproduce, or the self-test metadata is missing
+  out_of_range,        // a parameter beyond the model's declared bound or the vehicle's limit
 };
 
 const char* to_string(ModelFault f);

@@ -59,6 +59,11 @@ class CompiledModel {
   // Operator types in graph order, with repeats (e.g. Gemm, Relu, Gemm, Tanh).
   const std::vector<std::string>& operators() const;
   std::int64_t parameter_count() const;  // elements of all initializers and constants
+  // FNV-1a 64 over the initializers' float values in file order (agv/fnv1a.hpp):
+  // what the exporter stored as agv.parameter_digest, so a corrupted weight
+  // is found even when the file was signed after it broke.
+  std::uint64_t parameter_digest() const;
+  float max_abs_parameter() const;       // over all initializers and constants
   const std::map<std::string, std::string>& metadata() const;  // metadata_props
   std::int64_t ir_version() const;
   std::int64_t opset() const;
@@ -82,6 +87,10 @@ class Session {
   Status run(std::span<const std::span<const float>> inputs, std::span<const std::span<float>> outputs);
   // The single-input, single-output case (the actor).
   Status run(std::span<const float> input, std::span<float> output);
+  // As run(), but the output is taken before a final Tanh or Sigmoid (also
+  // when fused into the last Gemm): the self-test compares these values, which
+  // saturation cannot hide. For verification; it may allocate.
+  Status run_unsquashed(std::span<const float> input, std::span<float> output);
 
  private:
   std::shared_ptr<const CompiledModel> model_;

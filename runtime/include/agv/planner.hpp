@@ -12,6 +12,7 @@
 
 #include "agv/action.hpp"
 #include "agv/global_path.hpp"
+#include "agv/model_self_test.hpp"
 #include "agv/onnx_model.hpp"
 #include "agv/safety_shield.hpp"
 #include "agv/state_builder.hpp"
@@ -22,7 +23,8 @@ struct PlannerConfig {
   StateSpec spec;
   ActionDecodeConfig action;
   ShieldConfig shield;
-  bool require_golden_self_test = true;  // refuse models whose stored golden pair does not reproduce
+  bool require_self_test = true;  // refuse models that fail agv/model_self_test.hpp (digest, bounds, golden set)
+  SelfTestLimits self_test;
 };
 
 struct DecisionTimings {
@@ -44,7 +46,7 @@ class Planner {
  public:
   // Refuses a model whose contract metadata or sizes differ from `cfg`
   // (ModelFault::contract_mismatch; status mismatch or invalid_argument), or
-  // whose golden self-test fails (self_test_failed). Each check runs once.
+  // that fails its self-test (self_test_failed, out_of_range). Each check runs once.
   static Result<Planner, ModelError> create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg = {});
 
   const PlannerConfig& config() const { return cfg_; }

@@ -94,5 +94,5 @@ Status status_of(const Result<T, E>& r) { return r.status(); }
 #define AGV_ASSIGN_OR_RETURN(lhs, expr) AGV_ASSIGN_OR_RETURN_IMPL(AGV_STATUS_CONCAT(agv_result_, __LINE__), lhs, expr)
 #define AGV_ASSIGN_OR_RETURN_IMPL(result, lhs, expr) \
   auto result = (expr);                              \
-  if (!result.ok()) return result.status();          \
+  if (!result.ok()) return result.error();           \
   lhs = std::move(result).value()

@@ -101,6 +101,7 @@ struct Plan {
   std::vector<std::string> operators;
   std::int64_t arena_size = 0;
   std::int64_t parameters = 0;
+  std::uint64_t parameter_digest = 0;  // FNV-1a 64 over the initializers' floats, in file order
   std::int64_t ir_version = 0, opset = 0;
   std::map<std::string, std::string> metadata;
 };

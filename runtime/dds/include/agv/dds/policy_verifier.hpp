@@ -23,12 +23,13 @@ enum class RejectReason {
   bad_hash,
   unsigned_or_unknown_key,
   bad_signature,
-  bad_version,  // outside [1, kMaxModelVersion], or not the version the model itself declares
+  bad_version,  // outside [1, kMaxModelVersion], or not the agv.model_version the model itself declares
   downgrade,
   spec_mismatch,
   invalid_model,
   non_finite_weights,
-  self_test_failed,
+  self_test_failed,  // digest or golden set (agv/model_self_test.hpp)
+  out_of_range,      // a parameter beyond the model's own bound or the vehicle's limit
 };
 const char* to_string(RejectReason r);
 
