@@ -9,6 +9,8 @@ idlc_generate(TARGET agv_idl FILES ${PROJECT_SOURCE_DIR}/proto/agv.idl)
 add_library(agv_runtime_dds
   src/policy_signature.cpp
   src/model_slot.cpp
+  src/shadow_trial.cpp
+  src/model_rollout.cpp
   src/policy_verifier.cpp
   src/policy_subscriber.cpp
   src/policy_publisher.cpp

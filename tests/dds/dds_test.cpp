@@ -2,19 +2,20 @@
 // update, the model slot under concurrent swaps, and real Cyclone DDS
 // participants on loopback (a random domain per test).
 #include <gtest/gtest.h>
-
-#include <cstring>
 #include <onnx/onnx_pb.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <cstdlib>
+#include <limits>
 #include <mutex>
 #include <thread>
 
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/model_contract.hpp"
 #include "agv/dds/policy_subscriber.hpp"
+#include "agv/model_self_test.hpp"
 #include "export/actor_export.hpp"
 
 namespace agv::dds {
@@ -265,12 +266,20 @@ struct EventLog {
 };
 
 // A vehicle on `domain` trusting `k`, starting on model version 0, logging
-// every event.
-Result<std::unique_ptr<PolicySubscriber>> start_vehicle(dds_domainid_t domain, const Keys& k, ModelSlot& slot, EventLog& log) {
+// every event; verified models are promoted at once (the wire is under test
+// here; shadow and probation below).
+struct Vehicle {
+  ModelSlot slot{entry_for(actor_bytes(7, 0), 0)};  // straight ahead
+  ModelRollout rollout;
+  explicit Vehicle(const RolloutConfig& rc = {.shadow = {.decisions = 0}, .probation = {.decisions = 0}})
+      : rollout(slot, slot.acquire()->model, 0, PlannerConfig{}, rc) {}
+};
+
+Result<std::unique_ptr<PolicySubscriber>> start_vehicle(dds_domainid_t domain, const Keys& k, Vehicle& v, EventLog& log) {
   SubscriberConfig sc;
   sc.domain = domain;
   sc.verifier = verifier_for(k);
-  return PolicySubscriber::start(sc, slot, [&log](const PolicyEvent& e) { log.add(e); });
+  return PolicySubscriber::start(sc, v.rollout, [&log](const PolicyEvent& e) { log.add(e); });
 }
 
 TEST_F(DdsFixture, LateJoiningVehicleGetsTheNewestModelAndRefusesBadOnes) {
@@ -282,14 +291,15 @@ TEST_F(DdsFixture, LateJoiningVehicleGetsTheNewestModelAndRefusesBadOnes) {
   ASSERT_TRUE(pub->publish("agv_actor", 2, as_bytes(v2), *k.trusted, StateSpec{}).ok());
 
   // The vehicle starts after both were written: transient-local, keep-last 1.
-  ModelSlot slot(entry_for(actor_bytes(0, 0), 0));
+  Vehicle vehicle;
+  ModelSlot& slot = vehicle.slot;
   EventLog log;
-  auto sub = start_vehicle(domain, k, slot, log);
+  auto sub = start_vehicle(domain, k, vehicle, log);
   ASSERT_TRUE(sub.ok()) << sub.status().to_string();
   ASSERT_TRUE(log.wait_for(1, 10.0)) << "no model arrived";
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_EQ(log.events.size(), 1u);
-  EXPECT_TRUE(log.events[0].accepted);
+  EXPECT_EQ(log.events[0].kind, ModelEventKind::promoted);
   EXPECT_EQ(log.events[0].version, 2u);
   EXPECT_EQ(slot.model_version(), 2u);
 
@@ -300,7 +310,7 @@ TEST_F(DdsFixture, LateJoiningVehicleGetsTheNewestModelAndRefusesBadOnes) {
   t.onnx = as_bytes(tampered);
   ASSERT_TRUE(pub->publish_raw(t).ok());
   ASSERT_TRUE(log.wait_for(2, 10.0));
-  EXPECT_FALSE(log.events[1].accepted);
+  EXPECT_EQ(log.events[1].kind, ModelEventKind::rejected);
   EXPECT_EQ(log.events[1].reason, RejectReason::bad_hash);
   // A downgrade.
   ASSERT_TRUE(pub->publish("agv_actor", 1, as_bytes(v1), *k.trusted, StateSpec{}).ok());
@@ -315,7 +325,7 @@ TEST_F(DdsFixture, LateJoiningVehicleGetsTheNewestModelAndRefusesBadOnes) {
   ASSERT_TRUE(restarted.ok());
   ASSERT_TRUE(restarted->publish("agv_actor", 4, as_bytes(actor_bytes(8, 4)), *k.trusted, StateSpec{}).ok());
   ASSERT_TRUE(log.wait_for(4, 10.0));
-  EXPECT_TRUE(log.events[3].accepted);
+  EXPECT_EQ(log.events[3].kind, ModelEventKind::promoted);
   EXPECT_EQ(slot.model_version(), 4u);
 }
 
@@ -323,9 +333,10 @@ TEST_F(DdsFixture, UnsignedAndWrongSpecUpdatesOverTheWire) {
   Keys k;
   auto pub = PolicyPublisher::create(domain);
   ASSERT_TRUE(pub.ok());
-  ModelSlot slot(entry_for(actor_bytes(0, 0), 0));
+  Vehicle vehicle;
+  ModelSlot& slot = vehicle.slot;
   EventLog log;
-  auto sub = start_vehicle(domain, k, slot, log);
+  auto sub = start_vehicle(domain, k, vehicle, log);
   ASSERT_TRUE(sub.ok());
   ASSERT_TRUE(pub->wait_for_readers(1, 10.0));
   ASSERT_TRUE(pub->publish("agv_actor", 5, as_bytes(actor_bytes(1, 5)), k.stranger, StateSpec{}).ok());
@@ -337,6 +348,158 @@ TEST_F(DdsFixture, UnsignedAndWrongSpecUpdatesOverTheWire) {
   EXPECT_EQ(log.events[0].reason, RejectReason::unsigned_or_unknown_key);
   EXPECT_EQ(log.events[1].reason, RejectReason::spec_mismatch);
   EXPECT_EQ(slot.model_version(), 0u);
+}
+
+
+// --- shadow, promotion, rollback ---------------------------------------------
+
+// Live states as the control thread builds them: a straight 2 m aisle, an
+// empty scan, the AGV at x from 1 m on, on the path.
+std::vector<std::vector<float>> straight_aisle_states(int count) {
+  Planner planner = std::move(Planner::create(*CompiledModel::load_bytes(as_bytes(actor_bytes(7, 1))), PlannerConfig{})).value();
+  const std::vector<Vec2> pts{{0, 0}, {40, 0}};
+  const GlobalPath path = *GlobalPath::create(pts, 2.0);
+  planner.prepare(path);
+  std::vector<float> scan(planner.config().spec.laser.beams, std::numeric_limits<float>::infinity());
+  std::vector<std::vector<float>> states;
+  for (int i = 0; i < count; ++i) {
+    (void)planner.decide(scan, Pose2{1.0 + 0.05 * i, 0.02 * std::sin(i), 0.0}, path, 0.5, -1.0);
+    states.emplace_back(planner.last_state().begin(), planner.last_state().end());
+  }
+  return states;
+}
+
+struct RolloutLog {
+  std::vector<RolloutEvent> events;
+  ModelEventKind last() const { return events.empty() ? ModelEventKind::rejected : events.back().kind; }
+};
+
+// Drives `n` decisions into the rollout (as the control thread would) and polls it.
+void drive(ModelRollout& r, const std::vector<std::vector<float>>& states, int n, bool intervened = false, bool stop = false) {
+  for (int i = 0; i < n; ++i) {
+    Decision d;
+    d.stop = stop;
+    d.shield_intervened = intervened;
+    r.observe(d, states[static_cast<std::size_t>(i) % states.size()], false);
+    if (i % 16 == 15) r.poll();
+  }
+  r.poll();
+}
+
+TEST(ModelRollout, AGoodModelIsPromotedAfterItsShadowTrial) {
+  const auto states = straight_aisle_states(60);
+  ModelSlot slot(entry_for(actor_bytes(7, 1), 1));
+  ModelRollout r(slot, slot.acquire()->model, 1, PlannerConfig{}, {});
+  RolloutLog log;
+  r.set_listener([&](const RolloutEvent& e) { log.events.push_back(e); });
+  r.offer(entry_for(actor_bytes(7, 2), 2));  // drives like the active one
+  EXPECT_EQ(log.last(), ModelEventKind::shadow);
+  EXPECT_EQ(r.shadow_version(), 2u);
+  EXPECT_EQ(slot.model_version(), 1u) << "in shadow, not driving";
+  drive(r, states, 10);
+  EXPECT_EQ(slot.model_version(), 1u) << "promoted before its trial ended";
+  drive(r, states, 40);
+  ASSERT_EQ(log.last(), ModelEventKind::promoted);
+  EXPECT_EQ(log.events.back().shadow.decisions, ShadowConfig{}.decisions);
+  EXPECT_EQ(slot.model_version(), 2u);
+  EXPECT_EQ(r.shadow_version(), 0u);
+}
+
+// The case: a model that always takes the hardest left tentacle,
+// with a consistent golden set, passes every static check; shadow refuses it.
+TEST(ModelRollout, AnAlwaysHardLeftModelIsRefusedFromShadow) {
+  const auto states = straight_aisle_states(60);
+  ModelSlot slot(entry_for(actor_bytes(7, 1), 1));
+  ModelRollout r(slot, slot.acquire()->model, 1, PlannerConfig{}, {});
+  RolloutLog log;
+  r.set_listener([&](const RolloutEvent& e) { log.events.push_back(e); });
+  const std::string hard_left = actor_bytes(0, 2);
+  ASSERT_TRUE(run_model_self_test(*CompiledModel::load_bytes(as_bytes(hard_left))).ok()) << "it passes the static checks";
+  r.offer(entry_for(hard_left, 2));
+  drive(r, states, 60);
+  ASSERT_EQ(log.last(), ModelEventKind::refused);
+  EXPECT_NE(log.events.back().detail.find("leave the path"), std::string::npos) << log.events.back().detail;
+  EXPECT_EQ(log.events.back().shadow.candidate_off_path, ShadowConfig{}.decisions);
+  EXPECT_EQ(slot.model_version(), 1u);
+  EXPECT_EQ(r.refused(), 1u);
+  EXPECT_EQ(r.highest_version(), 2u) << "a refused version is never taken again";
+}
+
+TEST(ModelRollout, ADegradedModelIsRolledBackAfterPromotion) {
+  const auto states = straight_aisle_states(60);
+  ModelSlot slot(entry_for(actor_bytes(7, 1), 1));
+  RolloutConfig rc;
+  rc.probation.decisions = 100;
+  ModelRollout r(slot, slot.acquire()->model, 1, PlannerConfig{}, rc);
+  RolloutLog log;
+  r.set_listener([&](const RolloutEvent& e) { log.events.push_back(e); });
+  drive(r, states, 200);  // the first model: no interventions
+  r.offer(entry_for(actor_bytes(7, 2), 2));
+  drive(r, states, 40);
+  ASSERT_EQ(log.last(), ModelEventKind::promoted);
+  ASSERT_EQ(slot.model_version(), 2u);
+  drive(r, states, 100, /*intervened=*/true);  // the new one needs the shield every time
+  ASSERT_EQ(log.last(), ModelEventKind::rolled_back);
+  EXPECT_EQ(log.events.back().version, 2u);
+  EXPECT_EQ(log.events.back().active_version, 1u);
+  EXPECT_NE(log.events.back().detail.find("shield interventions"), std::string::npos) << log.events.back().detail;
+  EXPECT_EQ(slot.model_version(), 1u);
+  EXPECT_EQ(r.rolled_back(), 1u);
+  // A good model after it is promoted and stays.
+  r.offer(entry_for(actor_bytes(7, 3), 3));
+  drive(r, states, 40);
+  drive(r, states, 150);
+  EXPECT_EQ(slot.model_version(), 3u);
+  EXPECT_EQ(r.rolled_back(), 1u);
+}
+
+TEST(ModelRollout, AContactDuringProbationRollsBackAtOnce) {
+  const auto states = straight_aisle_states(10);
+  ModelSlot slot(entry_for(actor_bytes(7, 1), 1));
+  ModelRollout r(slot, slot.acquire()->model, 1, PlannerConfig{}, {.shadow = {.decisions = 0}, .probation = {}});
+  drive(r, states, 100);
+  r.offer(entry_for(actor_bytes(7, 2), 2));
+  ASSERT_EQ(slot.model_version(), 2u);
+  r.observe(Decision{}, states[0], /*contact=*/true);
+  r.poll();
+  EXPECT_EQ(slot.model_version(), 1u);
+}
+
+// Over the wire: a vehicle with shadow mode on, a trainer that pushes a
+// hard-left model, then a good one; the vehicle status says what happened.
+TEST_F(DdsFixture, ShadowModeOverTheWireRefusesThenPromotes) {
+  Keys k;
+  auto pub = PolicyPublisher::create(domain);
+  ASSERT_TRUE(pub.ok());
+  Vehicle vehicle(RolloutConfig{});
+  EventLog log;
+  auto sub = start_vehicle(domain, k, vehicle, log);
+  ASSERT_TRUE(sub.ok());
+  ASSERT_TRUE(pub->wait_for_readers(1, 10.0));
+  std::atomic<bool> stop{false};
+  const auto states = straight_aisle_states(60);
+  std::thread control([&] {  // the control thread: a decision every 2 ms
+    for (std::size_t i = 0; !stop.load(); ++i) {
+      (void)vehicle.slot.acquire();
+      Decision d;
+      vehicle.rollout.observe(d, states[i % states.size()], false);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  ASSERT_TRUE(pub->publish("agv_actor", 2, as_bytes(actor_bytes(0, 2)), *k.trusted, StateSpec{}).ok());
+  ASSERT_TRUE(log.wait_for(2, 10.0));  // shadow, refused
+  ASSERT_TRUE(pub->publish("agv_actor", 3, as_bytes(actor_bytes(7, 3)), *k.trusted, StateSpec{}).ok());
+  ASSERT_TRUE(log.wait_for(4, 10.0));  // shadow, promoted
+  stop.store(true);
+  control.join();
+  std::lock_guard<std::mutex> lock(log.mu);
+  EXPECT_EQ(log.events[0].kind, ModelEventKind::shadow);
+  EXPECT_EQ(log.events[1].kind, ModelEventKind::refused);
+  EXPECT_EQ(log.events[1].version, 2u);
+  EXPECT_EQ(log.events[2].kind, ModelEventKind::shadow);
+  EXPECT_EQ(log.events[3].kind, ModelEventKind::promoted);
+  EXPECT_EQ(vehicle.slot.model_version(), 3u);
+  EXPECT_EQ(vehicle.rollout.refused(), 1u);
 }
 
 }  // namespace

@@ -11,21 +11,21 @@ bash "$src/scripts/dds-security" "$work/sec" trainer vehicle-1 >/dev/null 2>&1
 domain=$(( (RANDOM % 200) + 1 ))
 plain="file://$src/proto/cyclonedds-loopback.xml"
 CYCLONEDDS_URI="file://$work/sec/vehicle-1.xml" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
-  --seconds 12 --realtime --json > "$work/secure_vehicle.jsonl" 2>&1 &
+  --seconds 16 --realtime --json > "$work/secure_vehicle.jsonl" 2>&1 &
 CYCLONEDDS_URI="$plain" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
-  --seconds 12 --realtime --json > "$work/plain_vehicle.jsonl" 2>&1 &
+  --seconds 16 --realtime --json > "$work/plain_vehicle.jsonl" 2>&1 &
 # The shipped model renumbered (vehicles only take versions above their own).
 "$agv" onnx stamp "$src/models/agv_actor.onnx" --out "$work/v500.onnx" --version 500 >/dev/null
 "$agv" onnx stamp "$src/models/agv_actor.onnx" --out "$work/v600.onnx" --version 600 >/dev/null
 sleep 2
 # The intruder: no identity, but a validly signed model.
-CYCLONEDDS_URI="$plain" "$agv" push "$work/v500.onnx" --key "$work/k.key" --domain $domain --version 500 --wait 2 >/dev/null
+CYCLONEDDS_URI="$plain" "$agv" push "$work/v500.onnx" --key "$work/k.key" --domain $domain --version 500 --wait 5 >/dev/null
 CYCLONEDDS_URI="file://$work/sec/trainer.xml" "$agv" push "$work/v600.onnx" --key "$work/k.key" --domain $domain \
-  --version 600 --wait 3 >/dev/null
+  --version 600 --wait 6 >/dev/null
 wait
 echo "secure vehicle:"; grep -v '"episode"' "$work/secure_vehicle.jsonl"
 echo "plain vehicle:"; grep -v '"episode"' "$work/plain_vehicle.jsonl"
-grep -q '"event":"model_accepted".*"version":600' "$work/secure_vehicle.jsonl"
+grep -q '"event":"model_promoted".*"version":600' "$work/secure_vehicle.jsonl"
 ! grep -q '"version":500' "$work/secure_vehicle.jsonl"   # the intruder's update never arrived
 ! grep -q '"version":600' "$work/plain_vehicle.jsonl"    # the unauthenticated vehicle got nothing secured
 grep -q '"version":500' "$work/plain_vehicle.jsonl"      # (the two unsecured participants do see each other)

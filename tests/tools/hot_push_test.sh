@@ -25,17 +25,19 @@ sleep 1
 if "$agv" push "$work/v1000.onnx" --key "$work/intruder.key" --domain "$domain" --wait 1 >/dev/null 2>&1; then
   echo "the vehicle took an update signed by an untrusted key"; exit 1
 fi
-sleep 2
+sleep 4  # the last shadow trial ends
 kill -TERM $vehicle
 wait $vehicle || true
 grep -v "\"event\":\"episode\"" "$work/vehicle.jsonl"
-accepted=$(grep -c '"event":"model_accepted"' "$work/vehicle.jsonl" || true)
+promoted=$(grep -c '"event":"model_promoted"' "$work/vehicle.jsonl" || true)
 rejected_key=$(grep -c '"reason":"unsigned_or_unknown_key"' "$work/vehicle.jsonl" || true)
 episodes=$(grep -c '"event":"episode"' "$work/vehicle.jsonl" || true)
-echo "accepted=$accepted rejected_unknown_key=$rejected_key episodes=$episodes"
+echo "promoted=$promoted rejected_unknown_key=$rejected_key episodes=$episodes"
 # The vehicle starts on a version-1 model, so the run's version 1 is a
-# downgrade; versions 2 and 3 are taken.
-[ "$accepted" -ge 2 ]
+# downgrade; versions 2 and 3 pass verification and go into shadow (3 s at
+# 10 Hz); version 3 arrives during 2's trial and is the one promoted.
+[ "$promoted" -ge 1 ]
+grep -q '"event":"model_shadow"' "$work/vehicle.jsonl"
 grep -q '"reason":"downgrade"' "$work/vehicle.jsonl"
 [ "$rejected_key" -ge 1 ]      # the intruder's update is refused
 grep -q '"event":"stopped"' "$work/vehicle.jsonl"

@@ -22,8 +22,8 @@ cat "$work/train.json"
 cat "$work"/w*.out "$work"/w*.err
 grep -q '"updates":1000' "$work/train.json"
 # Both workers took at least one of the trainer's models.
-grep -q "model accepted" "$work/w1.err"
-grep -q "model accepted" "$work/w2.err"
+grep -q "model_promoted" "$work/w1.err"
+grep -q "model_promoted" "$work/w2.err"
 # And both published transitions that the trainer learned from.
 grep -Eq "published [1-9][0-9]* transitions" "$work/w1.out"
 grep -Eq "published [1-9][0-9]* transitions" "$work/w2.out"

@@ -178,6 +178,7 @@ struct VehicleArgs {
   double seconds = 30.0;
   bool realtime = false, json = false, shield = true;
   std::uint64_t seed = 1;
+  int shadow_decisions = dds::ShadowConfig{}.decisions, probation_decisions = dds::ProbationConfig{}.decisions;
 };
 
 std::atomic<bool> g_vehicle_stop{false};
@@ -203,6 +204,10 @@ int run_vehicle(const VehicleArgs& a) {
   auto initial_version = model_version_of(**model);
   if (!initial_version.ok()) return fail("vehicle", Status{initial_version.status().code(), a.model + ": " + initial_version.status().message()});
   dds::ModelSlot slot(std::make_unique<dds::SlotEntry>(dds::SlotEntry{*initial_version, *model, std::move(planner).value(), 0}));
+  dds::RolloutConfig rc;
+  rc.shadow.decisions = a.shadow_decisions;
+  rc.probation.decisions = a.probation_decisions;
+  dds::ModelRollout rollout(slot, *model, *initial_version, pc, rc);
 
   dds::SubscriberConfig sc;
   sc.domain = a.domain;
@@ -214,10 +219,15 @@ int run_vehicle(const VehicleArgs& a) {
     sc.verifier.trusted.push_back(std::make_shared<dds::Ed25519Key>(std::move(key).value()));
   }
   Printer out{{}, a.json};
-  auto sub = dds::PolicySubscriber::start(sc, slot, [&](const dds::PolicyEvent& e) {
-    nlohmann::json j = {{"event", e.accepted ? "model_accepted" : "model_rejected"}, {"version", e.version}, {"model_id", e.model_id},
-                        {"verify_ms", e.verify_ms}};
-    if (!e.accepted) j["reason"] = dds::to_string(e.reason), j["detail"] = e.detail;
+  auto sub = dds::PolicySubscriber::start(sc, rollout, [&](const dds::PolicyEvent& e) {
+    nlohmann::json j = {{"event", dds::to_string(e.kind)}, {"version", e.version}, {"active_version", e.active_version},
+                        {"model_id", e.model_id}};
+    if (e.kind == dds::ModelEventKind::rejected) j["reason"] = dds::to_string(e.reason), j["verify_ms"] = e.verify_ms;
+    if (!e.detail.empty()) j["detail"] = e.detail;
+    if (e.kind == dds::ModelEventKind::promoted || e.kind == dds::ModelEventKind::refused)
+      j["shadow"] = {{"decisions", e.shadow.decisions}, {"stops", e.shadow.candidate_stops}, {"active_stops", e.shadow.active_stops},
+                     {"vetoes", e.shadow.candidate_vetoes}, {"active_vetoes", e.shadow.active_vetoes},
+                     {"off_path", e.shadow.candidate_off_path}, {"active_off_path", e.shadow.active_off_path}, {"bad_outputs", e.shadow.bad_outputs}};
     out.event(j);
   });
   if (!sub.ok()) return fail("vehicle", sub.status());
@@ -247,7 +257,8 @@ int run_vehicle(const VehicleArgs& a) {
       const Decision d = e->planner.decide(scan, env->pose(), env->path(), env->speed(), env->goal_s());
       versions_used.insert(e->model_version);
       latencies.push_back(d.timings.total_us);
-      env->step(d.curvature, d.speed);
+      const sim::StepResult r = env->step(d.curvature, d.speed);
+      rollout.observe(d, e->planner.last_state(), r.outcome == sim::Outcome::collision || r.outcome == sim::Outcome::edge);
       if (a.realtime) {
         next_tick += std::chrono::milliseconds(100);
         std::this_thread::sleep_until(next_tick);
@@ -264,7 +275,8 @@ int run_vehicle(const VehicleArgs& a) {
     if (!a.realtime && a.scenario != "random") std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   out.event({{"event", "stopped"}, {"model_version", slot.model_version()}, {"accepted", (*sub)->accepted()},
-             {"rejected", (*sub)->rejected()}, {"episodes", episode}});
+             {"rejected", (*sub)->rejected()}, {"promoted", rollout.promoted()}, {"refused", rollout.refused()},
+             {"rolled_back", rollout.rolled_back()}, {"episodes", episode}});
   return 0;
 }
 
@@ -300,6 +312,12 @@ Runner add_vehicle_command(CLI::App& app) {
   sub->add_option("--trust", args->trust, "Trusted public key(s) (agv keygen)")->required()->check(CLI::ExistingFile);
   sub->add_option("--domain", args->domain, "DDS domain id (CYCLONEDDS_URI is honoured)")->check(CLI::Range(0, 230));
   sub->add_option("--seconds", args->seconds, "Run this long")->check(finite_positive());
+  sub->add_option("--shadow-decisions", args->shadow_decisions,
+                  "Decisions a verified model runs in shadow beside the active one before promotion (0: promote at once)")
+      ->check(CLI::Range(0, 1000000));
+  sub->add_option("--probation-decisions", args->probation_decisions,
+                  "Decisions after a promotion during which rising vetoes, stops or contacts roll back to the previous model (0: none)")
+      ->check(CLI::Range(0, 10000000));
   sub->add_option("--id", args->vehicle_id, "Vehicle id on agv/vehicle");
   sub->add_option("--seed", args->seed, "Seed of the random scenarios")->check(seed_check());
   sub->add_flag("--realtime", args->realtime, "Decide at 10 Hz wall clock (default: as fast as it can)");

@@ -59,6 +59,8 @@ int run_worker(const WorkerArgs& a) {
   const std::string id = a.id.empty() ? "worker-" + std::to_string(getpid()) : a.id;
   PlannerConfig pc;
   dds::ModelSlot slot(placeholder(pc));
+  // A worker explores with the newest policy at once: no shadow, no probation.
+  dds::ModelRollout rollout(slot, slot.acquire()->model, 0, pc, {.shadow = {.decisions = 0}, .probation = {.decisions = 0}});
   dds::SubscriberConfig sc;
   sc.domain = a.domain;
   sc.vehicle_id = id;
@@ -68,9 +70,10 @@ int run_worker(const WorkerArgs& a) {
     if (!key.ok()) return fail(key.status());
     sc.verifier.trusted.push_back(std::make_shared<dds::Ed25519Key>(std::move(key).value()));
   }
-  auto sub = dds::PolicySubscriber::start(sc, slot, [&](const dds::PolicyEvent& e) {
-    std::fprintf(stderr, "[%s] model %s version %llu%s%s\n", id.c_str(), e.accepted ? "accepted" : "rejected",
-                 static_cast<unsigned long long>(e.version), e.accepted ? "" : ": ", e.accepted ? "" : dds::to_string(e.reason));
+  auto sub = dds::PolicySubscriber::start(sc, rollout, [&](const dds::PolicyEvent& e) {
+    const bool rejected = e.kind == dds::ModelEventKind::rejected;
+    std::fprintf(stderr, "[%s] %s version %llu%s%s\n", id.c_str(), dds::to_string(e.kind), static_cast<unsigned long long>(e.version),
+                 rejected ? ": " : "", rejected ? dds::to_string(e.reason) : "");
   });
   if (!sub.ok()) return fail(sub.status());
   auto out = net::ExperiencePublisher::create(a.domain, id, pc.spec.size(), pc.action.size(), a.batch);

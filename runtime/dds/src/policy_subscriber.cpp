@@ -19,19 +19,29 @@ std::string read_string(const char* src, std::size_t cap) { return std::string(s
 
 }  // namespace
 
-PolicySubscriber::PolicySubscriber(const SubscriberConfig& cfg, ModelSlot& slot, std::function<void(const PolicyEvent&)> on_event)
-    : cfg_(cfg), slot_(slot), on_event_(std::move(on_event)) {}
+PolicySubscriber::PolicySubscriber(const SubscriberConfig& cfg, ModelRollout& rollout, std::function<void(const PolicyEvent&)> on_event)
+    : cfg_(cfg), rollout_(rollout), on_event_(std::move(on_event)) {}
 
-Result<std::unique_ptr<PolicySubscriber>> PolicySubscriber::start(const SubscriberConfig& cfg, ModelSlot& slot,
+Result<std::unique_ptr<PolicySubscriber>> PolicySubscriber::start(const SubscriberConfig& cfg, ModelRollout& rollout,
                                                                   std::function<void(const PolicyEvent&)> on_event) {
-  std::unique_ptr<PolicySubscriber> s(new PolicySubscriber(cfg, slot, std::move(on_event)));
+  std::unique_ptr<PolicySubscriber> s(new PolicySubscriber(cfg, rollout, std::move(on_event)));
   AGV_ASSIGN_OR_RETURN(s->participant_, make_participant(cfg.domain));
   AGV_ASSIGN_OR_RETURN(s->policy_,
                        open_endpoint(s->participant_, &agv_msg_PolicyUpdate_desc, kPolicyTopic, TopicKind::latest_state, Role::reader));
   AGV_ASSIGN_OR_RETURN(s->status_,
                        open_endpoint(s->participant_, &agv_msg_VehicleStatus_desc, kVehicleTopic, TopicKind::latest_state, Role::writer));
   AGV_ASSIGN_OR_RETURN(s->waitset_, ReaderWaitset::create(s->participant_, s->policy_.entity));
-  s->publish_status(nullptr);
+  rollout.set_listener([p = s.get()](const RolloutEvent& r) {
+    PolicyEvent e;
+    e.kind = r.kind;
+    e.version = r.version;
+    e.active_version = r.active_version;
+    e.model_id = p->model_id_;
+    e.detail = r.detail;
+    e.shadow = r.shadow;
+    p->report(e);
+  });
+  s->publish_status();
   s->thread_ = std::thread([p = s.get()] { p->loop(); });
   return s;
 }
@@ -40,14 +50,18 @@ PolicySubscriber::~PolicySubscriber() {
   stop_.store(true);
   waitset_.wake();
   if (thread_.joinable()) thread_.join();
+  rollout_.set_listener({});
 }
 
 void PolicySubscriber::loop() {
+  // Wakes on an update, and every 50 ms to move the rollout on (shadow
+  // trials, probation) and to free retired models.
   while (!stop_.load()) {
-    waitset_.wait(DDS_MSECS(500));
+    waitset_.wait(DDS_MSECS(50));
     if (stop_.load()) break;
     take_each<agv_msg_PolicyUpdate, 4>(policy_.entity, [this](const agv_msg_PolicyUpdate& m) { handle(m); });
-    slot_.reclaim();
+    rollout_.poll();
+    rollout_.slot().reclaim();
   }
 }
 
@@ -61,35 +75,50 @@ void PolicySubscriber::handle(const agv_msg_PolicyUpdate& m) {
   msg.header.key_id = read_string(m.key_id, sizeof m.key_id);
   std::memcpy(msg.signature.data(), m.signature, 64);
   msg.onnx = {m.onnx._buffer, m.onnx._length};
-  VerifyResult r = verify_policy(msg, slot_.model_version(), cfg_.verifier);
-  PolicyEvent ev;
-  ev.version = m.version;
-  ev.model_id = msg.header.model_id;
-  if (auto* entry = std::get_if<std::unique_ptr<SlotEntry>>(&r)) {
-    slot_.publish(std::move(*entry));
-    ev.accepted = true;
-    accepted_.fetch_add(1);
-  } else {
+  // Versions at or below the highest one offered are downgrades, so a model
+  // refused from shadow or rolled back is never taken again.
+  VerifyResult r = verify_policy(msg, rollout_.highest_version(), cfg_.verifier);
+  auto* entry = std::get_if<std::unique_ptr<SlotEntry>>(&r);
+  if (!entry) {
     const Rejection& rej = std::get<Rejection>(r);
+    PolicyEvent ev;
+    ev.version = m.version;
+    ev.active_version = rollout_.active_version();
+    ev.model_id = msg.header.model_id;
     ev.reason = rej.reason;
     ev.detail = rej.detail;
+    ev.verify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     rejected_.fetch_add(1);
+    report(ev);
+    return;
   }
-  ev.verify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  publish_status(ev.accepted ? nullptr : &ev);
-  if (on_event_) on_event_(ev);
+  accepted_.fetch_add(1);
+  model_id_ = msg.header.model_id;
+  rollout_.offer(std::move(*entry));  // reports model_shadow (or model_promoted without a trial)
 }
 
-void PolicySubscriber::publish_status(const PolicyEvent* last_rejection) {
-  if (last_rejection) {
-    last_reason_ = to_string(last_rejection->reason);
-    last_detail_ = last_rejection->detail;
-  }
+void PolicySubscriber::report(const PolicyEvent& e) {
+  last_event_ = to_string(e.kind);
+  last_event_version_ = e.version;
+  if (e.kind == ModelEventKind::rejected) last_reason_ = to_string(e.reason), last_detail_ = e.detail;
+  if (e.kind == ModelEventKind::refused) last_reason_ = "shadow", last_detail_ = e.detail;
+  if (e.kind == ModelEventKind::rolled_back) last_reason_ = "probation", last_detail_ = e.detail;
+  publish_status();
+  if (on_event_) on_event_(e);
+}
+
+void PolicySubscriber::publish_status() {
   agv_msg_VehicleStatus s{};
   copy_string(s.vehicle_id, sizeof s.vehicle_id, cfg_.vehicle_id);
-  s.model_version = slot_.model_version();
+  s.model_version = rollout_.active_version();
+  s.shadow_version = rollout_.shadow_version();
   s.accepted = accepted_.load();
   s.rejected = rejected_.load();
+  s.promoted = rollout_.promoted();
+  s.refused = rollout_.refused();
+  s.rolled_back = rollout_.rolled_back();
+  copy_string(s.last_event, sizeof s.last_event, last_event_);
+  s.last_event_version = last_event_version_;
   copy_string(s.last_rejection_reason, sizeof s.last_rejection_reason, last_reason_);
   copy_string(s.last_rejection_detail, sizeof s.last_rejection_detail, last_detail_);
   dds_write(status_.entity.get(), &s);
