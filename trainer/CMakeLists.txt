@@ -127,6 +127,7 @@ add_executable(agv
   cli/train_command.cpp
   cli/eval_command.cpp
   cli/dds_commands.cpp
+  cli/fleet_command.cpp
   cli/worker_command.cpp
   cli/figures_command.cpp
 )

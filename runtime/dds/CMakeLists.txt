@@ -14,6 +14,7 @@ add_library(agv_runtime_dds
   src/policy_verifier.cpp
   src/policy_subscriber.cpp
   src/policy_publisher.cpp
+  src/vehicle_status_reader.cpp
 )
 add_library(agv::runtime_dds ALIAS agv_runtime_dds)
 target_include_directories(agv_runtime_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

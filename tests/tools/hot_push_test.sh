@@ -26,6 +26,9 @@ if "$agv" push "$work/v1000.onnx" --key "$work/intruder.key" --domain "$domain" 
   echo "the vehicle took an update signed by an untrusted key"; exit 1
 fi
 sleep 4  # the last shadow trial ends
+# The fleet view: the vehicle, its model, and what it did with every update.
+"$agv" fleet --domain "$domain" --json --wait 1 > "$work/fleet.json"
+cat "$work/fleet.json"
 kill -TERM $vehicle
 wait $vehicle || true
 grep -v "\"event\":\"episode\"" "$work/vehicle.jsonl"
@@ -42,3 +45,7 @@ grep -q '"reason":"downgrade"' "$work/vehicle.jsonl"
 [ "$rejected_key" -ge 1 ]      # the intruder's update is refused
 grep -q '"event":"stopped"' "$work/vehicle.jsonl"
 grep '"event":"stopped"' "$work/vehicle.jsonl" | grep -q '"model_version":3'
+grep -q '"model_version":3' "$work/fleet.json"
+grep -q '"vehicle_id":"vehicle-1"' "$work/fleet.json"
+grep -q '"rejected":2' "$work/fleet.json"   # the downgrade and the intruder's
+grep -q '"last_reason":"unsigned_or_unknown_key"' "$work/fleet.json"

@@ -17,6 +17,7 @@ Runner add_eval_command(CLI::App& app);
 Runner add_keygen_command(CLI::App& app);
 Runner add_push_command(CLI::App& app);
 Runner add_vehicle_command(CLI::App& app);
+Runner add_fleet_command(CLI::App& app);
 Runner add_worker_command(CLI::App& app);
 Runner add_figures_command(CLI::App& app);
 

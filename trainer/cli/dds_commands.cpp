@@ -19,6 +19,7 @@
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/dds/policy_subscriber.hpp"
 #include "agv/dds/topics.hpp"
+#include "agv/dds/vehicle_status_reader.hpp"
 #include "agv/model_contract.hpp"
 #include "agv/model_self_test.hpp"
 #include "cli/arg_checks.hpp"
@@ -80,29 +81,6 @@ std::string seconds_text(double s) {
   return buf;
 }
 
-// Vehicles' statuses on agv/vehicle, by vehicle id (each keeps its latest).
-class VehicleStatusReader {
- public:
-  static Result<VehicleStatusReader> open(dds_domainid_t domain) {
-    VehicleStatusReader r;
-    AGV_ASSIGN_OR_RETURN(r.participant_, dds::make_participant(domain));
-    AGV_ASSIGN_OR_RETURN(r.reader_, dds::open_endpoint(r.participant_, &agv_msg_VehicleStatus_desc, dds::kVehicleTopic,
-                                                       dds::TopicKind::latest_state, dds::Role::reader));
-    return r;
-  }
-  const std::map<std::string, agv_msg_VehicleStatus>& poll() {
-    dds::take_each<agv_msg_VehicleStatus>(reader_.entity, [this](const agv_msg_VehicleStatus& s) {
-      latest_[std::string(s.vehicle_id, strnlen(s.vehicle_id, sizeof s.vehicle_id))] = s;
-    });
-    return latest_;
-  }
-
- private:
-  dds::Entity participant_;
-  dds::Endpoint reader_;
-  std::map<std::string, agv_msg_VehicleStatus> latest_;
-};
-
 int run_push(const PushArgs& a) {
   auto bytes = read_file(a.model);
   if (!bytes.ok()) return fail("push", bytes.status());
@@ -137,11 +115,14 @@ int run_push(const PushArgs& a) {
   if (!key.ok()) return fail("push", key.status());
   auto pub = dds::PolicyPublisher::create(a.domain);
   if (!pub.ok()) return fail("push", pub.status());
-  auto statuses = VehicleStatusReader::open(a.domain);
+  auto statuses = dds::VehicleStatusReader::open(a.domain);
   if (!statuses.ok()) return fail("push", statuses.status());
   // Give vehicles a moment to match; late joiners get it anyway (transient-local)
   // for as long as this writer lives, which is why we linger before exiting.
   pub->wait_for_readers(std::max(1, a.min_vehicles), a.wait);
+  std::set<std::string> already;  // running this version before it was published (a replay is refused, but they have it)
+  for (const auto& [id, s] : statuses->poll())
+    if (s.model_version == version) already.insert(id);
   auto msg = dds::sign_policy(a.model_id, static_cast<std::uint64_t>(version), dds::as_bytes(*bytes), *key, spec_hash->second);
   if (!msg.ok()) return fail("push", msg.status());
   if (Status s = pub->publish_raw(*msg); !s.ok()) return fail("push", s);
@@ -153,7 +134,8 @@ int run_push(const PushArgs& a) {
     took.clear(), refused.clear(), reasons.clear();
     for (const auto& [id, s] : statuses->poll()) {
       if (s.model_version == version) took.insert(id);
-      else if (s.rejected > 0) refused.insert(id), reasons += " " + id + ":" + s.last_rejection_reason;
+      else if (s.last_event_version == version && (s.last_event == "model_rejected" || s.last_event == "model_refused"))
+        refused.insert(id), reasons += " " + id + ":" + s.last_reason;
     }
     if (static_cast<int>(took.size()) >= a.min_vehicles || std::chrono::steady_clock::now() >= deadline) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -164,8 +146,11 @@ int run_push(const PushArgs& a) {
                             (reasons.empty() ? "" : "; refused by" + reasons),
                 1);
   std::this_thread::sleep_until(deadline);  // late joiners still get it while this writer lives
-  std::printf("published %s version %llu (%zu bytes) on domain %d, signed by key %s; taken by %zu vehicle(s)\n", a.model_id.c_str(),
-              static_cast<unsigned long long>(version), bytes->size(), a.domain, key->key_id().c_str(), took.size());
+  std::size_t fresh = 0;
+  for (const std::string& id : took) fresh += !already.count(id);
+  std::printf("published %s version %llu (%zu bytes) on domain %d, signed by key %s; taken by %zu vehicle(s)%s\n", a.model_id.c_str(),
+              static_cast<unsigned long long>(version), bytes->size(), a.domain, key->key_id().c_str(), fresh,
+              already.empty() ? "" : (", already running it: " + std::to_string(already.size())).c_str());
   return 0;
 }
 

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(agv::cli::add_keygen_command);
   add(agv::cli::add_push_command);
   add(agv::cli::add_vehicle_command);
+  add(agv::cli::add_fleet_command);
   add(agv::cli::add_worker_command);
   add(agv::cli::add_figures_command);
   // An unknown subcommand says so, with the list (CLI11 would only say that

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <cstdio>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "cli/errors.hpp"
 #include "files/data_dir.hpp"
 #include "agv/dds/policy_publisher.hpp"
+#include "agv/dds/vehicle_status_reader.hpp"
 #include "service/training_service.hpp"
 
 namespace agv::cli {
@@ -86,6 +88,7 @@ int run_train(const TrainArgs& a) {
   // Hot-push: every export is signed and published on agv/policy.
   std::optional<dds::PolicyPublisher> publisher;
   std::optional<dds::Ed25519Key> key;
+  std::optional<dds::VehicleStatusReader> vehicles;
   if (!a.publish_key.empty()) {
     auto k = dds::Ed25519Key::load_private_pem(a.publish_key);
     if (!k.ok()) {
@@ -97,9 +100,31 @@ int run_train(const TrainArgs& a) {
     }
     key.emplace(std::move(k).value());
     publisher.emplace(std::move(p).value());
+    auto r = dds::VehicleStatusReader::open(a.domain);
+    if (!r.ok()) return fail("train", r.status());
+    vehicles.emplace(std::move(r).value());
   }
   double best_pushed = -1.0;
+  // What vehicles did with pushed models, said once per event: a refusal
+  // from shadow or a rollback means the trainer's export drove worse than
+  // the model before it.
+  std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> reported;  // vehicle -> (refused, rolled back) already said
+  auto report_vehicles = [&] {
+    if (!vehicles) return;
+    for (const auto& [id, v] : vehicles->poll()) {
+      auto& [refused, rolled] = reported[id];
+      if (v.refused > refused && v.last_event == "model_refused")
+        std::fprintf(stderr, "\n[train] %s refused version %llu from shadow: %s\n", id.c_str(),
+                     static_cast<unsigned long long>(v.last_event_version), v.last_detail.c_str());
+      if (v.rolled_back > rolled && v.last_event == "model_rolled_back")
+        std::fprintf(stderr, "\n[train] %s rolled version %llu back to %llu: %s\n", id.c_str(),
+                     static_cast<unsigned long long>(v.last_event_version), static_cast<unsigned long long>(v.model_version),
+                     v.last_detail.c_str());
+      refused = v.refused, rolled = v.rolled_back;
+    }
+  };
   auto on_export = [&](const service::ExportedModel& e) {
+    report_vehicles();
     if (!publisher) return;
     // Optionally push only exports that beat every earlier one on validation.
     if (a.push_improving && e.eval_success <= best_pushed) return;
@@ -111,6 +136,7 @@ int run_train(const TrainArgs& a) {
                                     e.eval_success);
   };
   auto summary = service::train(*cfg, opts, on_export);
+  report_vehicles();
   if (summary.ok() && !summary->diverged.empty())
     return fail("train", "stopped: learning diverged (" + summary->diverged + "); nothing was written after it, the last good checkpoint and models are kept", 1);
   if (!summary.ok()) {
