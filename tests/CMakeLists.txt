@@ -25,8 +25,8 @@ if(AGV_BUILD_TRAINER)
                                                Threads::Threads)
   gtest_discover_tests(agv_onnx_tests)
 
-  add_executable(agv_dds_tests dds/dds_test.cpp)
-  target_link_libraries(agv_dds_tests PRIVATE agv_runtime_dds agv_export onnx_proto GTest::gtest_main)
+  add_executable(agv_dds_tests dds/dds_test.cpp dds/experience_guard_test.cpp)
+  target_link_libraries(agv_dds_tests PRIVATE agv_runtime_dds agv_export agv_net onnx_proto GTest::gtest_main)
   target_compile_definitions(agv_dds_tests PRIVATE AGV_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto")
   gtest_discover_tests(agv_dds_tests PROPERTIES TIMEOUT 60)
 

@@ -99,14 +99,14 @@ agv_folder(agv_learn learn
 
 # Experience over DDS from remote workers.
 agv_folder(agv_net net
-  SOURCES net/experience_link.cpp
+  SOURCES net/experience_link.cpp net/experience_guard.cpp
   PUBLIC agv_learn agv_runtime_dds)
 
 # The training service: loop + rate limiter, run log, export and evaluate.
 agv_folder(agv_service service
   SOURCES service/rate_limiter.cpp service/run_log.cpp service/model_export.cpp service/training_service.cpp
-  PUBLIC agv_learn
-  PRIVATE agv_eval agv_export agv_files agv_net agv_viz Threads::Threads)
+  PUBLIC agv_learn agv_net
+  PRIVATE agv_eval agv_export agv_files agv_viz Threads::Threads)
 
 # Google Benchmark suites behind `agv bench`.
 agv_folder(agv_bench bench

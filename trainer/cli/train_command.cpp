@@ -33,7 +33,8 @@ struct TrainArgs {
   int domain = 0, local_workers = -1;
   long version_base = 0;
   bool push_improving = false;
-  bool remote = false;
+  bool remote = false, workers_over_dds_security = false;
+  std::vector<std::string> worker_keys;
 };
 
 extern "C" void request_stop(int) { service::g_stop_requested.store(true); }
@@ -83,6 +84,15 @@ int run_train(const TrainArgs& a) {
   opts.local_workers = a.local_workers;
   opts.version_base = a.version_base;
   opts.remote_domain = a.remote ? a.domain : -1;
+  opts.workers_over_dds_security = a.workers_over_dds_security;
+  if (a.remote && a.worker_keys.empty() && !a.workers_over_dds_security)
+    return fail("train", {StatusCode::invalid_argument, "--remote-workers needs --worker-key KEY.pub (each worker signs with agv worker --key), "
+                                                        "or --workers-over-dds-security when DDS Security authenticates them"});
+  for (const std::string& path : a.worker_keys) {
+    auto k = dds::Ed25519Key::load_public_pem(path);
+    if (!k.ok()) return fail("train", k.status());
+    opts.worker_keys.push_back(std::make_shared<dds::Ed25519Key>(std::move(k).value()));
+  }
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   // Hot-push: every export is signed and published on agv/policy.
@@ -142,6 +152,11 @@ int run_train(const TrainArgs& a) {
   if (!summary.ok()) {
     return fail("train", summary.status());
   }
+  for (const auto& [id, w] : summary->remote_workers)
+    std::fprintf(stderr, "agv train: remote worker '%s': %llu transitions in %llu batches, %llu batches throttled, %llu refused%s%s\n",
+                 id.c_str(), static_cast<unsigned long long>(w.rows), static_cast<unsigned long long>(w.batches),
+                 static_cast<unsigned long long>(w.throttled), static_cast<unsigned long long>(w.refused), w.dropped ? "; dropped: " : "",
+                 w.why.c_str());
   nlohmann::json j = {{"updates", summary->updates},      {"env_steps", summary->env_steps},
                       {"episodes", summary->episodes},    {"seconds", summary->seconds},
                       {"model", summary->last.path},      {"model_version", summary->last.version},
@@ -177,6 +192,10 @@ Runner add_train_command(CLI::App& app) {
   sub->add_option("--local-workers", args->local_workers, "Worker threads here (default threads - 1; 0 with --remote-workers)")
       ->check(CLI::Range(0, 64));
   sub->add_flag("--remote-workers", args->remote, "Also learn from `agv worker`s publishing on --domain");
+  sub->add_option("--worker-key", args->worker_keys, "Public key(s) of remote workers: their batches must be signed by one")
+      ->check(CLI::ExistingFile);
+  sub->add_flag("--workers-over-dds-security", args->workers_over_dds_security,
+                "Take unsigned remote batches: DDS Security (CYCLONEDDS_URI) authenticates the workers");
   sub->add_flag("--push-improving", args->push_improving, "Push an export only when its validation success beats every earlier push");
   sub->add_option("--version-base", args->version_base, "Exported versions start above this (vehicles refuse downgrades)")
       ->check(CLI::NonNegativeNumber);

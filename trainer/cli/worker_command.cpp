@@ -25,7 +25,7 @@ namespace {
 struct WorkerArgs {
   std::string config = files::data_path("configs/default.yaml");
   std::vector<std::string> trust;
-  std::string id;
+  std::string id, key;
   int domain = 0, batch = 256;
   double seconds = 60.0;
   std::uint64_t seed = 100;
@@ -76,7 +76,13 @@ int run_worker(const WorkerArgs& a) {
                  rejected ? ": " : "", rejected ? dds::to_string(e.reason) : "");
   });
   if (!sub.ok()) return fail(sub.status());
-  auto out = net::ExperiencePublisher::create(a.domain, id, pc.spec.size(), pc.action.size(), a.batch);
+  std::shared_ptr<const dds::Ed25519Key> signer;
+  if (!a.key.empty()) {
+    auto k = dds::Ed25519Key::load_private_pem(a.key);
+    if (!k.ok()) return fail(k.status());
+    signer = std::make_shared<const dds::Ed25519Key>(std::move(k).value());
+  }
+  auto out = net::ExperiencePublisher::create(a.domain, id, pc.spec.size(), pc.action.size(), a.batch, signer);
   if (!out.ok()) return fail(out.status());
 
   learn::Collector collector(cfg->envs_per_worker, cfg->scenarios, sim::EnvConfig{}, pc.action, a.seed);
@@ -125,6 +131,8 @@ Runner add_worker_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Seed of this worker's scenarios and noise")->check(seed_check());
   sub->add_option("--batch", args->batch, "Transitions per published batch")->check(CLI::Range(1, 16384));
   sub->add_option("--id", args->id, "Worker id");
+  sub->add_option("--key", args->key, "Private key that signs every batch (agv keygen; the trainer's --worker-key is its .pub)")
+      ->check(CLI::ExistingFile);
   return [args] { return run_worker(*args); };
 }
 

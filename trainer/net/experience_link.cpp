@@ -1,12 +1,13 @@
 #include "net/experience_link.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 namespace agv::net {
 
 Result<std::unique_ptr<ExperiencePublisher>> ExperiencePublisher::create(dds_domainid_t domain, std::string worker_id, int S, int A,
-                                                                         int batch) {
+                                                                         int batch, std::shared_ptr<const dds::Ed25519Key> key) {
   std::unique_ptr<ExperiencePublisher> p(new ExperiencePublisher());
   AGV_ASSIGN_OR_RETURN(p->participant_, dds::make_participant(domain));
   auto w = dds::open_endpoint(p->participant_, &agv_msg_ExperienceBatch_desc, dds::kExperienceTopic, dds::TopicKind::stream,
@@ -16,6 +17,7 @@ Result<std::unique_ptr<ExperiencePublisher>> ExperiencePublisher::create(dds_dom
   p->worker_id_ = std::move(worker_id);
   p->layout_ = {S, A};
   p->batch_ = batch;
+  p->key_ = std::move(key);
   return p;
 }
 
@@ -38,15 +40,24 @@ Status ExperiencePublisher::flush() {
   m.data._buffer = rows_.data();
   m.data._length = m.data._maximum = static_cast<std::uint32_t>(rows_.size());
   m.data._release = false;
+  if (key_) {
+    BatchView v{worker_id_, m.sequence_number, m.model_version, m.state_size, m.action_size, m.count, rows_, key_->key_id(), {}};
+    auto sig = key_->sign(dds::as_bytes(experience_signed_bytes(v)));
+    if (!sig.ok()) return sig.status();
+    std::strncpy(m.key_id, v.key_id.c_str(), sizeof m.key_id - 1);
+    std::memcpy(m.signature, sig->data(), sig->size());
+  }
   const dds_return_t rc = dds_write(writer_.entity.get(), &m);
   published_ += m.count;
   rows_.clear();
   return dds::dds_status(rc, "write experience batch");
 }
 
-Result<std::unique_ptr<ExperienceSubscriber>> ExperienceSubscriber::start(dds_domainid_t domain, int S, int A, Handler on_rows) {
+Result<std::unique_ptr<ExperienceSubscriber>> ExperienceSubscriber::start(dds_domainid_t domain, ExperienceLimits limits,
+                                                                         std::function<bool(std::uint32_t)> take_room, Handler on_rows) {
   std::unique_ptr<ExperienceSubscriber> s(new ExperienceSubscriber());
-  s->layout_ = {S, A};
+  s->guard_ = std::make_unique<ExperienceGuard>(std::move(limits));
+  s->take_room_ = std::move(take_room);
   s->on_rows_ = std::move(on_rows);
   AGV_ASSIGN_OR_RETURN(s->participant_, dds::make_participant(domain));
   auto r = dds::open_endpoint(s->participant_, &agv_msg_ExperienceBatch_desc, dds::kExperienceTopic, dds::TopicKind::stream,
@@ -71,17 +82,42 @@ void ExperienceSubscriber::loop() {
   }
 }
 
+namespace {
+
+template <std::size_t N>
+std::string text(const char (&field)[N]) { return std::string(field, strnlen(field, N)); }  // the wire may lack the terminator
+
+}  // namespace
+
 void ExperienceSubscriber::handle(const agv_msg_ExperienceBatch& b) {
-  // Refuse batches of another shape, or with anything non-finite.
-  bool ok = static_cast<int>(b.state_size) == layout_.S && static_cast<int>(b.action_size) == layout_.A &&
-            b.data._length == static_cast<std::uint64_t>(b.count) * layout_.stride();
-  for (std::uint32_t k = 0; ok && k < b.data._length; ++k) ok = std::isfinite(b.data._buffer[k]);
-  if (!ok) {
+  BatchView v{text(b.worker_id), b.sequence_number, b.model_version, b.state_size, b.action_size, b.count,
+              {b.data._buffer, b.data._length}, text(b.key_id), {}};
+  std::memcpy(v.signature.data(), b.signature, v.signature.size());
+  Admission a;
+  std::string dropped_why;
+  {
+    std::lock_guard<std::mutex> lock(guard_mu_);
+    const bool was_dropped = guard_->workers().count(v.worker_id) && guard_->workers().at(v.worker_id).dropped;
+    a = guard_->admit(v, take_room_, std::chrono::steady_clock::now());
+    const WorkerRecord& w = guard_->workers().at(v.worker_id);
+    if (!was_dropped && w.dropped) dropped_why = w.why;
+  }
+  if (!dropped_why.empty()) std::fprintf(stderr, "\n[train] remote worker '%s' dropped: %s\n", v.worker_id.c_str(), dropped_why.c_str());
+  if (a == Admission::refuse) {
     refused_.fetch_add(1);
     return;
   }
-  on_rows_({b.data._buffer, b.data._length}, b.count);
+  if (a == Admission::throttle) {
+    throttled_.fetch_add(1);
+    return;
+  }
+  on_rows_(v.data, b.count);
   received_.fetch_add(b.count);
+}
+
+std::map<std::string, WorkerRecord> ExperienceSubscriber::workers() const {
+  std::lock_guard<std::mutex> lock(guard_mu_);
+  return guard_->workers();
 }
 
 }  // namespace agv::net

@@ -21,6 +21,16 @@ bool RateLimiter::await_room(std::uint64_t& inserts) {
   return !stopped_;
 }
 
+bool RateLimiter::try_insert(std::uint64_t n) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopped_ || inserts_ >= needed_locked() + cfg_.slack) return false;  // a batch may overshoot by itself, no more
+    inserts_ += n;
+  }
+  cv_.notify_all();
+  return true;
+}
+
 void RateLimiter::inserted(std::uint64_t n) {
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -31,6 +31,10 @@ class RateLimiter {
   // stopped. `inserts` receives the count at that moment.
   bool await_room(std::uint64_t& inserts);
   void inserted(std::uint64_t n);
+  // Remote side (another process cannot be made to wait): counts `n` inserts
+  // while there is room (the batch may overshoot the slack by itself), else
+  // refuses them (the batch is dropped).
+  bool try_insert(std::uint64_t n);
 
   // Learner side: whether the next update may run (no waiting), or waiting
   // for it at most `timeout`.

@@ -72,11 +72,14 @@ class Run {
     for (std::size_t w = 0; w < workers(); ++w)
       collectors_.emplace_back(cfg_.envs_per_worker, cfg_.scenarios, env_cfg_, action_, worker_seed(cfg_.seed, static_cast<int>(w)));
     if (opts_.remote_domain >= 0) {
-      auto sub = net::ExperienceSubscriber::start(opts_.remote_domain, spec_.size(), action_.size(),
-                                                  [this](std::span<const float> rows, std::uint32_t count) {
-                                                    replay_.insert_rows(rows);
-                                                    limiter_.inserted(count);
-                                                  });
+      net::ExperienceLimits limits;
+      limits.layout = {spec_.size(), action_.size()};
+      limits.reward = sim::reward_bounds(cfg_.reward);
+      limits.trusted = opts_.worker_keys;
+      limits.require_signature = !opts_.workers_over_dds_security;
+      auto sub = net::ExperienceSubscriber::start(
+          opts_.remote_domain, std::move(limits), [this](std::uint32_t count) { return limiter_.try_insert(count); },
+          [this](std::span<const float> rows, std::uint32_t) { replay_.insert_rows(rows); });
       if (!sub.ok()) return sub.status();
       remote_ = std::move(sub).value();
     }
@@ -91,6 +94,8 @@ class Run {
     start_ = Clock::now();
     if (opts_.threads <= 1 && !collectors_.empty() && !remote_) single_threaded();
     else multi_threaded();
+    std::map<std::string, net::WorkerRecord> remote_workers;
+    if (remote_) remote_workers = remote_->workers();
     remote_.reset();
     drain_episodes();
     // Final export and checkpoint, also after SIGINT/SIGTERM; never of a
@@ -108,6 +113,7 @@ class Run {
     sum.last = last_export_;
     sum.best = best_export_;
     sum.diverged = diverged_;
+    sum.remote_workers = std::move(remote_workers);
     return sum;
   }
 

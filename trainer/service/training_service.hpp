@@ -7,9 +7,13 @@
 // `on_export` (the DDS publisher hooks in there); the run log records it all.
 #include <atomic>
 #include <functional>
+#include <map>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "learn/train_config.hpp"
+#include "net/experience_guard.hpp"
 #include "service/model_export.hpp"
 
 namespace agv::service {
@@ -23,6 +27,8 @@ struct TrainOptions {
   bool progress = true;      // a progress line on stderr
   int local_workers = -1;    // worker threads here (-1: threads - 1, at least 1; 0: remote workers only)
   int remote_domain = -1;    // >= 0: also learn from `agv worker`s publishing on this DDS domain
+  std::vector<std::shared_ptr<dds::Ed25519Key>> worker_keys;  // remote batches must be signed by one of these...
+  bool workers_over_dds_security = false;                     // ...unless DDS Security authenticates the workers
   long version_base = 0;     // exported model versions are version_base + 1, + 2, ... (vehicles refuse downgrades)
 };
 
@@ -34,6 +40,7 @@ struct TrainSummary {
   // or weight). Nothing was exported or checkpointed after it: the last
   // good checkpoint and models stay as they were.
   std::string diverged;
+  std::map<std::string, net::WorkerRecord> remote_workers;  // what each remote worker sent, and whether it was dropped
 };
 
 // Set by SIGINT/SIGTERM handlers: the run stops at the next update,

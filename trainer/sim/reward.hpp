@@ -37,4 +37,15 @@ struct RewardTerms {
   }
 };
 
+// The range one step's reward can take: what a remote worker's transitions
+// are checked against. |r^q| and |r^n| are at most w per full step (a step
+// moves at most v dt; 1.5 leaves room for a steering step's geometry).
+struct RewardBounds {
+  double min = 0.0, max = 0.0;
+};
+inline RewardBounds reward_bounds(const RewardConfig& w) {
+  const double motion = 1.5 * (w.w_tangent + w.w_normal);
+  return {w.collision - motion - 1.5 * w.w_zone - w.stop_cost, motion + w.w_zone};
+}
+
 }  // namespace agv::sim
