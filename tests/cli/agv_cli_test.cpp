@@ -217,9 +217,44 @@ TEST(AgvFigures, AFolderNameWithQuotesAndSemicolonsIsJustAName) {
   EXPECT_FALSE(std::filesystem::exists(canary)) << "a shell ran part of the folder name";
 }
 
+// A vehicle's checks from the command line: the shipped model passes; one
+// flipped bit in a weight (the file then signed or not, it does not matter)
+// is refused with its reason; a stamped copy is renumbered, never overwritten.
+TEST(AgvOnnx, TheContractCheckRefusesACorruptedWeightAndStampRenumbers) {
+  const std::string shipped = std::string(AGV_TEST_SRC) + "/../models/agv_actor.onnx";
+  const CommandResult ok = agv("onnx check " + shipped + " --contract --json");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto j = nlohmann::json::parse(ok.out);
+  EXPECT_GE(j["checks"]["golden_pairs"].get<int>(), 8);
+  std::ifstream in(shipped, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  bytes[bytes.size() / 2] ^= 0x01;  // inside fc1.weight: the graph's initializers fill the middle of the file
+  const std::string bad = std::string(AGV_TEST_TMP) + "/corrupted_actor.onnx";
+  std::ofstream(bad, std::ios::binary) << bytes;
+  const CommandResult refused = agv("onnx check " + bad + " --contract");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("refused (self_test_failed)"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("parameter digest"), std::string::npos) << refused.err;
+  EXPECT_EQ(agv("onnx check " + bad).exit_code, 0) << "without --contract it is only an ONNX file";
+
+  const std::string stamped = std::string(AGV_TEST_TMP) + "/stamped_actor_" + std::to_string(getpid()) + ".onnx";
+  std::filesystem::remove(stamped);
+  const CommandResult st = agv("onnx stamp " + shipped + " --out " + stamped + " --version 77");
+  ASSERT_EQ(st.exit_code, 0) << st.err;
+  EXPECT_NE(st.out.find("version 77"), std::string::npos) << st.out;
+  const auto meta = nlohmann::json::parse(agv("onnx check " + stamped + " --contract --json").out)["metadata"];
+  EXPECT_EQ(meta["agv.model_version"], "77");
+  const CommandResult again = agv("onnx stamp " + shipped + " --out " + stamped);
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("give --force"), std::string::npos) << again.err;
+  EXPECT_EQ(agv("onnx stamp " + bad + " --out " + stamped + " --force").exit_code, 0)
+      << "stamping re-exports the weights it reads: a digest is made, not checked";
+  std::filesystem::remove(stamped);
+}
+
 TEST(AgvHelp, EverySubcommandHasHelp) {
-  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run", "train", "eval", "keygen", "push", "vehicle", "worker",
-                          "figures"}) {
+  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run", "onnx stamp", "train", "eval", "keygen", "push", "vehicle",
+                          "fleet", "worker", "figures"}) {
     const CommandResult r = agv(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--"), std::string::npos) << sub;

@@ -15,8 +15,10 @@
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/model_contract.hpp"
 #include "agv/dds/policy_subscriber.hpp"
+#include "agv/dds/vehicle_status_reader.hpp"
 #include "agv/model_self_test.hpp"
 #include "export/actor_export.hpp"
+#include "net/experience_link.hpp"
 
 namespace agv::dds {
 namespace {
@@ -467,21 +469,22 @@ TEST(ModelRollout, AContactDuringProbationRollsBackAtOnce) {
 
 // Over the wire: a vehicle with shadow mode on, a trainer that pushes a
 // hard-left model, then a good one; the vehicle status says what happened.
-TEST_F(DdsFixture, ShadowModeOverTheWireRefusesThenPromotes) {
+TEST_F(DdsFixture, ShadowModeOverTheWireRefusesPromotesAndRollsBack) {
   Keys k;
   auto pub = PolicyPublisher::create(domain);
   ASSERT_TRUE(pub.ok());
-  Vehicle vehicle(RolloutConfig{});
+  Vehicle vehicle(RolloutConfig{.shadow = {}, .probation = {.decisions = 100}});
   EventLog log;
   auto sub = start_vehicle(domain, k, vehicle, log);
   ASSERT_TRUE(sub.ok());
   ASSERT_TRUE(pub->wait_for_readers(1, 10.0));
-  std::atomic<bool> stop{false};
+  std::atomic<bool> stop{false}, degraded{false};
   const auto states = straight_aisle_states(60);
   std::thread control([&] {  // the control thread: a decision every 2 ms
     for (std::size_t i = 0; !stop.load(); ++i) {
       (void)vehicle.slot.acquire();
       Decision d;
+      d.shield_intervened = degraded.load();
       vehicle.rollout.observe(d, states[i % states.size()], false);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
@@ -490,16 +493,77 @@ TEST_F(DdsFixture, ShadowModeOverTheWireRefusesThenPromotes) {
   ASSERT_TRUE(log.wait_for(2, 10.0));  // shadow, refused
   ASSERT_TRUE(pub->publish("agv_actor", 3, as_bytes(actor_bytes(7, 3)), *k.trusted, StateSpec{}).ok());
   ASSERT_TRUE(log.wait_for(4, 10.0));  // shadow, promoted
+  degraded.store(true);                 // version 3 now needs the shield at every decision
+  ASSERT_TRUE(log.wait_for(5, 10.0));  // rolled back
   stop.store(true);
   control.join();
+  // What the fleet sees on agv/vehicle.
+  auto statuses = VehicleStatusReader::open(domain);
+  ASSERT_TRUE(statuses.ok());
+  VehicleStatus seen;
+  for (int i = 0; i < 200 && seen.rolled_back == 0; ++i) {
+    if (statuses->poll().count("vehicle")) seen = statuses->poll().at("vehicle");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(seen.rolled_back, 1u);
+  EXPECT_EQ(seen.refused, 1u);
+  EXPECT_EQ(seen.promoted, 1u);
+  EXPECT_EQ(seen.model_version, 0u) << "back on the model it started with";
+  EXPECT_EQ(seen.last_event, "model_rolled_back");
+  EXPECT_EQ(seen.last_reason, "probation");
   std::lock_guard<std::mutex> lock(log.mu);
   EXPECT_EQ(log.events[0].kind, ModelEventKind::shadow);
   EXPECT_EQ(log.events[1].kind, ModelEventKind::refused);
   EXPECT_EQ(log.events[1].version, 2u);
   EXPECT_EQ(log.events[2].kind, ModelEventKind::shadow);
   EXPECT_EQ(log.events[3].kind, ModelEventKind::promoted);
-  EXPECT_EQ(vehicle.slot.model_version(), 3u);
+  EXPECT_EQ(log.events[4].kind, ModelEventKind::rolled_back);
+  EXPECT_EQ(log.events[4].version, 3u);
+  EXPECT_EQ(vehicle.slot.model_version(), 0u);
   EXPECT_EQ(vehicle.rollout.refused(), 1u);
+}
+
+// Remote experience over the wire: a trusted worker's batches are inserted;
+// the same worker flooding is dropped, and a stranger's are never inserted.
+TEST_F(DdsFixture, RemoteExperienceIsAuthenticatedAndAFloodingWorkerIsDropped) {
+  const int S = StateSpec{}.size(), A = ActionDecodeConfig{}.size();
+  auto trusted = std::make_shared<Ed25519Key>(Ed25519Key::generate().value());
+  auto stranger = std::make_shared<const Ed25519Key>(Ed25519Key::generate().value());
+  net::ExperienceLimits limits;
+  limits.layout = {S, A};
+  limits.reward = sim::reward_bounds({});
+  limits.trusted = {trusted};
+  limits.max_rows_per_second = 200;  // a flood is 400 rows within 2 s
+  std::atomic<std::uint64_t> inserted{0};
+  auto sub = net::ExperienceSubscriber::start(domain, limits, [](std::uint32_t) { return true; },
+                                              [&](std::span<const float>, std::uint32_t n) { inserted.fetch_add(n); });
+  ASSERT_TRUE(sub.ok()) << sub.status().to_string();
+  auto good = net::ExperiencePublisher::create(domain, "good", S, A, 50, trusted);
+  auto other = net::ExperiencePublisher::create(domain, "other", S, A, 50, stranger);
+  ASSERT_TRUE(good.ok() && other.ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // discovery
+  std::vector<float> s(S, 0.5f), a(A, 0.1f);
+  const learn::Transition t{s, a, 1.0f, s, false};
+  auto send = [&](net::ExperiencePublisher& p, int batches) {
+    for (int i = 0; i < batches * 50; ++i) p.insert(t);
+  };
+  send(**good, 2);  // 100 rows: fine
+  send(**other, 2);
+  const auto settle = [&](auto done) {
+    for (int i = 0; i < 200 && !done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  };
+  settle([&] { return (*sub)->workers().count("other") && inserted.load() >= 100; });
+  EXPECT_EQ(inserted.load(), 100u);
+  send(**good, 8);  // 400 more rows at once: a flood
+  settle([&] { return (*sub)->workers().count("good") && (*sub)->workers().at("good").dropped; });
+  const auto workers = (*sub)->workers();
+  ASSERT_TRUE(workers.count("good") && workers.count("other"));
+  EXPECT_TRUE(workers.at("good").dropped);
+  EXPECT_NE(workers.at("good").why.find("flooding"), std::string::npos) << workers.at("good").why;
+  EXPECT_LT(inserted.load(), 500u);
+  EXPECT_TRUE(workers.at("other").dropped);
+  EXPECT_EQ(workers.at("other").rows, 0u);
+  EXPECT_NE(workers.at("other").why.find("unknown key"), std::string::npos) << workers.at("other").why;
 }
 
 }  // namespace
