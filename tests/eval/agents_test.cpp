@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "eval/evaluation.hpp"
+#include "eval/suites.hpp"
 #include "sim/scenario.hpp"
 
 namespace agv::eval {
@@ -83,6 +87,53 @@ TEST(Agents, TheProtectiveFieldCoversTheBrakingDistanceAhead) {
   scan[ahead] = 1.5f;
   EXPECT_FALSE(sim::protective_field_blocked({}, body, laser, scan, 0.5));
   EXPECT_TRUE(sim::protective_field_blocked({}, body, laser, scan, 1.5)) << "faster needs a longer field";
+}
+
+// "self": the planner under evaluation drives the other AGVs too (the
+// paper's multi-AGV setting); without one it is refused. A driven AGV parks
+// at its path end and counts as arrived.
+TEST(Agents, SelfPlayAgvsUseThePlannerUnderEvaluationAndParkAtTheirEnd) {
+  auto sc = sim::parse_scenario(kAisle + "agvs:\n  - {start: {x: 4, y: -0.5}, path: [[4, -0.5], [8, -0.5]], speed: 0.5, planner: self}\n");
+  ASSERT_TRUE(sc.ok()) << sc.status().to_string();
+  auto env = sim::Environment::create(*sc, {});
+  ASSERT_TRUE(env.ok());
+  EXPECT_FALSE(attach_agent_drivers(*env, *sc).ok()) << "self needs a planner under evaluation";
+  auto rule = planner_factory("tentacle-rule", nullptr);
+  ASSERT_TRUE(rule.ok());
+  ASSERT_TRUE(attach_agent_drivers(*env, *sc, nullptr, &*rule).ok());
+  for (int i = 0; i < 150; ++i) env->step(0.0, 0.0);  // the ego waits; the other drives its 4 m
+  const sim::OtherAgv& other = env->other_agvs()[0];
+  EXPECT_TRUE(other.arrived);
+  EXPECT_NEAR(other.pose.x, 8.0, 0.5);
+  EXPECT_EQ(other.speed_now, 0.0);
+}
+
+TEST(Agents, TheDynamicSuitesHaveWhatTheySay) {
+  auto reactive = make_suite("random-dynamic", 40, 1);
+  auto blind = make_suite("random-dynamic-blind", 40, 1);
+  auto multi = make_suite("multi-agv", 30, 1);
+  ASSERT_TRUE(reactive.ok() && blind.ok() && multi.ok());
+  int crossing = 0, reacting = 0;
+  for (const sim::Scenario& sc : *reactive) {
+    ASSERT_EQ(sc.agvs.size(), 1u);
+    reacting += sc.agvs[0].planner == "tentacle-rule" || sc.agvs[0].planner == "drl";
+    for (const sim::ObstacleSpec& o : sc.obstacles) crossing += o.radius == 0.3 && !o.motion.waypoints.empty();
+  }
+  EXPECT_EQ(reacting, 40);
+  EXPECT_GT(crossing, 10);
+  EXPECT_LT(crossing, 30);
+  for (const sim::Scenario& sc : *blind) EXPECT_EQ(sc.agvs.at(0).planner, "blind");
+  int same_way = 0;
+  for (std::size_t i = 0; i < multi->size(); ++i) {
+    const sim::Scenario& sc = (*multi)[i];
+    EXPECT_EQ(sc.agvs.size(), 1 + i % 3) << "2-4 AGVs with the ego";
+    for (const sim::AgvSpec& a : sc.agvs) {
+      EXPECT_EQ(a.planner, "self");
+      same_way += std::cos(a.start.theta - sc.start.theta) > 0;
+    }
+  }
+  EXPECT_GT(same_way, 5) << "both directions";
+  EXPECT_LT(same_way, 55);
 }
 
 }  // namespace

@@ -53,17 +53,20 @@ nlohmann::json summary_json(const eval::EvalSummary& s) {
           {"mean_steps", s.mean_steps},
           {"mean_reward", s.mean_reward},
           {"decision_p50_us", s.decision_p50_us},
-          {"decision_p99_us", s.decision_p99_us}};
+          {"decision_p99_us", s.decision_p99_us},
+          {"agents_arrival_rate", json_number(s.agents_arrival_rate)},
+          {"agents_contact_rate", json_number(s.agents_contact_rate)}};
 }
 
 const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_rate", "at_fault_collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
                           "mean_path_length_ratio", "mean_max_lateral_m", "mean_rms_lateral_m", "mean_min_clearance_m",
-                          "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us"};
+                          "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us",
+                          "agents_arrival_rate", "agents_contact_rate"};
 
 void print_markdown(const std::string& suite, const std::vector<std::pair<std::string, nlohmann::json>>& rows) {
   std::printf("suite %s, %d episodes per planner\n\n", suite.c_str(), rows.empty() ? 0 : rows[0].second["episodes"].get<int>());
-  std::printf("| planner | success | collision | of which static | of which at fault | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| planner | success | collision | of which static | of which at fault | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us | others arrived | others touched |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [name, j] : rows) {
     std::printf("| %s |", name.c_str());
     for (const char* c : kColumns) {

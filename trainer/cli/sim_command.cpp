@@ -32,13 +32,14 @@ int run_sim(const SimArgs& a) {
   const sim::EnvConfig cfg;
   auto env = sim::Environment::create(*scenario, cfg);
   if (!env.ok()) return fail(Status{env.status().code(), scenario->name + ": " + env.status().message()});
-  if (Status s = eval::attach_agent_drivers(*env, *scenario); !s.ok()) return fail(s);
-  const sim::Environment initial = *env;
-
   const StateSpec spec = sim::state_spec_for(cfg);
-  std::unique_ptr<policies::Policy> policy;
-  if (a.policy == "straight") policy = policies::make_straight_policy(cfg.speed);
-  else policy = policies::make_tentacle_rule_policy(spec, {});
+  const eval::PolicyFactory make_policy = [&]() -> Result<std::unique_ptr<policies::Policy>> {
+    if (a.policy == "straight") return policies::make_straight_policy(cfg.speed);
+    return policies::make_tentacle_rule_policy(spec, {});
+  };
+  if (Status s = eval::attach_agent_drivers(*env, *scenario, nullptr, &make_policy); !s.ok()) return fail(s);
+  const sim::Environment initial = *env;
+  std::unique_ptr<policies::Policy> policy = std::move(make_policy()).value();
   StateBuilder builder(spec);
   const eval::EpisodeRecord rec = eval::run_episode(*env, *policy, builder, {a.png.empty() ? 0 : a.fan_every});
 

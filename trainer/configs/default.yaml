@@ -48,6 +48,6 @@ run:
   checkpoint_every: 10000
   checkpoint_replay: false  # also store the replay buffer (440 MB at capacity)
   eval_episodes: 80      # validation episodes per export: seed set 0 of `agv eval` (never trained on), split evenly
-                         # over random-static, random-dynamic, crossing and narrow-passage; every timeout is a failure.
+                         # over random-static, random-dynamic, multi-agv, crossing and narrow-passage; every timeout is a failure.
                          # The best one is kept as OUT/best.onnx. Report on another set (agv eval --seed 1).
   sync_every: 500        # updates between actor snapshots for the workers

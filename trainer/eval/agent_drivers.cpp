@@ -30,7 +30,8 @@ class PolicyDriver : public sim::AgentDriver {
 
 }  // namespace
 
-Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario, const std::shared_ptr<const CompiledModel>& shipped) {
+Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario, const std::shared_ptr<const CompiledModel>& shipped,
+                            const PolicyFactory* self) {
   const StateSpec spec = sim::state_spec_for(env.config());
   for (std::size_t i = 0; i < scenario.agvs.size(); ++i) {
     const sim::AgvSpec& a = scenario.agvs[i];
@@ -52,6 +53,11 @@ Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario
       auto planner = Planner::create(model, pc);
       if (!planner.ok()) return Status{planner.status().code(), "agvs[" + std::to_string(i) + "].model: " + planner.status().message()};
       policy = std::make_unique<PlannerPolicy>(std::move(planner).value());
+    } else if (a.planner == "self") {
+      if (!self) return Status{StatusCode::invalid_argument, "agvs[" + std::to_string(i) + "]: planner self needs a planner under evaluation"};
+      auto p = (*self)();
+      if (!p.ok()) return p.status();
+      policy = std::move(p).value();
     } else {
       continue;  // blind
     }

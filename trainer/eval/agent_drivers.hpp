@@ -5,14 +5,21 @@
 #include <memory>
 #include <string>
 
+#include <functional>
+
 #include "agv/onnx_model.hpp"
+#include "policies/policy.hpp"
 #include "sim/environment.hpp"
 
 namespace agv::eval {
 
+// A fresh policy per episode (or per AGV): what `agv eval --planner` names.
+using PolicyFactory = std::function<Result<std::unique_ptr<policies::Policy>>()>;
+
 // `shipped_model`: the actor for drl AGVs that name no `model` (may be null
-// when no AGV needs it).
+// when no AGV needs it). `self`: the planner under evaluation, for AGVs whose
+// planner is "self" (refused when null).
 Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario,
-                            const std::shared_ptr<const CompiledModel>& shipped_model = nullptr);
+                            const std::shared_ptr<const CompiledModel>& shipped_model = nullptr, const PolicyFactory* self = nullptr);
 
 }  // namespace agv::eval

@@ -28,6 +28,9 @@ struct EpisodeRecord {
   sim::RewardTerms reward;
   std::vector<FanSnapshot> fans;
   std::vector<float> states;  // every state_every-th state, one after the other
+  // The other AGVs that drive themselves (not blind): how many, how many
+  // reached their path end, how many touched anything.
+  int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;
 };
 
 struct EpisodeOptions {

@@ -50,6 +50,7 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
     m.static_collision = i < obstacles.size() && !obstacles[i].motion.moves();
   }
   m.at_fault_collision = rec.outcome == sim::Outcome::collision && rec.contact && rec.contact->ego_at_fault;
+  m.agents_driven = rec.agents_driven, m.agents_arrived = rec.agents_arrived, m.agents_with_contact = rec.agents_with_contact;
   double jerk2 = 0.0;
   for (std::size_t i = 1; i < rec.commands.size(); ++i) {
     const policies::Command &a = rec.commands[i - 1], &b = rec.commands[i];
@@ -121,6 +122,9 @@ EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<d
   for (const EpisodeMetrics& e : episodes)
     if (e.outcome == sim::Outcome::success) ok.push_back(e);
   s.mean_path_ratio = finite_mean(ok, &EpisodeMetrics::path_ratio);
+  int driven = 0, arrived = 0, touched = 0;
+  for (const EpisodeMetrics& e : episodes) driven += e.agents_driven, arrived += e.agents_arrived, touched += e.agents_with_contact;
+  if (driven > 0) s.agents_arrival_rate = static_cast<double>(arrived) / driven, s.agents_contact_rate = static_cast<double>(touched) / driven;
   if (!decision_us.empty()) {
     std::sort(decision_us.begin(), decision_us.end());
     s.decision_p50_us = decision_us[decision_us.size() / 2];
@@ -168,7 +172,7 @@ Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector
   for (const sim::Scenario& sc : scenarios) {
     auto env = sim::Environment::create(sc, env_cfg);
     if (!env.ok()) return Status{env.status().code(), sc.name + ": " + env.status().message()};
-    AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, sc));
+    AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, sc, nullptr, &make_policy));
     auto policy = make_policy();
     if (!policy.ok()) return policy.status();
     const sim::Environment initial = *env;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "agv/planner.hpp"
+#include "eval/agent_drivers.hpp"
 #include "eval/episode.hpp"
 #include "sim/random_scenario.hpp"
 
@@ -39,6 +40,7 @@ struct EpisodeMetrics {
   bool static_collision = false; // the contact was with an obstacle that does not move
   bool at_fault_collision = false;  // a collision the ego caused (not hit while standing or moving away)
   double reward = 0.0;
+  int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;  // the other AGVs that drive themselves
 };
 
 EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec);
@@ -52,11 +54,14 @@ struct EvalSummary {
   double mean_reward = 0;
   double mean_time_s = NAN, mean_path_ratio = NAN, mean_curvature_change = 0, mean_rms_jerk = 0, mean_return_distance = NAN;
   double decision_p50_us = 0, decision_p99_us = 0;
+  // Over the other AGVs that drive themselves (NaN when there are none): the
+  // share that reached its path end by the end of the episode, and the share
+  // that touched anything.
+  double agents_arrival_rate = NAN, agents_contact_rate = NAN;
 };
 
 EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<double> decision_us = {});
 
-using PolicyFactory = std::function<Result<std::unique_ptr<policies::Policy>>()>;
 // The planners `agv eval --planner` knows: drl, drl+shield (the model through
 // agv::Planner), tentacle-rule, apf.
 std::vector<std::string> planner_names();

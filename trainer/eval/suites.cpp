@@ -31,7 +31,7 @@ sim::Scenario narrow(std::uint64_t seed) {
 }  // namespace
 
 std::vector<std::string> suite_names() {
-  return {"paper-straight", "paper-turn", "random-static", "random-dynamic", "crossing", "narrow-passage"};
+  return {"paper-straight", "paper-turn", "random-static", "random-dynamic", "random-dynamic-blind", "multi-agv", "crossing", "narrow-passage"};
 }
 
 Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count, std::uint64_t seed) {
@@ -42,10 +42,30 @@ Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count
   }
   sim::RandomScenarioConfig rc;
   if (name == "random-static") return evaluation_scenarios(rc, count, seed);
-  if (name == "random-dynamic") {
+  if (name == "random-dynamic") {  // half the obstacles moving, an oncoming AGV that sees and reacts, people crossing
+    rc.moving_probability = 0.5;
+    rc.other_agvs = 1;
+    rc.other_agv_planners = {"tentacle-rule", "drl"};
+    rc.crossing_probability = 0.5;
+    return evaluation_scenarios(rc, count, seed);
+  }
+  if (name == "random-dynamic-blind") {  // the first random-dynamic: the oncoming AGV drives blind
     rc.moving_probability = 0.5;
     rc.other_agvs = 1;
     return evaluation_scenarios(rc, count, seed);
+  }
+  if (name == "multi-agv") {  // 2-4 AGVs sharing the aisle both ways, every one driven by the planner under test
+    rc.obstacles_min = 0, rc.obstacles_max = 2;
+    rc.other_agv_planners = {"self"};
+    rc.same_way_probability = 0.5;
+    rc.other_agv_speed = 0.5;
+    std::vector<sim::Scenario> out;
+    for (int i = 0; i < count; ++i) {
+      rc.other_agvs = 1 + i % 3;
+      auto one = evaluation_scenarios(rc, 1, seed * 100003ULL + static_cast<std::uint64_t>(i) + (std::uint64_t{1} << 20));
+      out.push_back(std::move(one.front()));
+    }
+    return out;
   }
   if (name == "crossing") {  // random-static with a person crossing ahead in every scene
     rc.crossing_probability = 1.0;
@@ -71,11 +91,12 @@ Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count
     return std::vector<sim::Scenario>{*sc};
   }
   return Status{StatusCode::invalid_argument, "unknown suite '" + name + "' (paper-straight, paper-turn, random-static, "
-                                                                         "random-dynamic, narrow-passage, density-N, or a file)"};
+                                                                         "random-dynamic, random-dynamic-blind, multi-agv, crossing, narrow-passage, "
+                                                                         "density-N, or a file)"};
 }
 
 std::vector<sim::Scenario> validation_mix(int episodes) {
-  const std::vector<std::string> suites{"random-static", "random-dynamic", "crossing", "narrow-passage"};
+  const std::vector<std::string> suites{"random-static", "random-dynamic", "multi-agv", "crossing", "narrow-passage"};
   std::vector<sim::Scenario> out;
   for (std::size_t i = 0; i < suites.size(); ++i) {
     const int share = episodes / static_cast<int>(suites.size()) + (static_cast<int>(i) < episodes % static_cast<int>(suites.size()));

@@ -96,6 +96,10 @@ void Environment::move_others() {
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     OtherAgv& a = agvs_[i];
     if (a.driver) {
+      if (a.arrived || a.path.project(a.pose.position()).s >= a.path.length() - kArrivalTolerance) {
+        a.arrived = true, a.speed_now = 0.0;
+        continue;
+      }
       const DriveCommand c = drive_agent(i);
       a.pose = drive_arc(a.pose, c.curvature, c.speed * cfg_.dt);
       a.speed_now = c.speed;

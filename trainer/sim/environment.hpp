@@ -78,7 +78,10 @@ struct OtherAgv {
   double speed_now = 0.0;                // what it drove in the last step
   bool halted = false;                   // a driven AGV stops for good after a contact
   bool touching = false;                 // in contact with something now (contacts are recorded as they begin)
+  bool arrived = false;                  // a driven AGV within kArrivalTolerance of its path end: it parks there
 };
+
+inline constexpr double kArrivalTolerance = 0.3;  // [m] of path arc length short of the end
 
 // A contact of another AGV (the ego's own contact is Environment::contact()).
 struct AgentContact {

@@ -16,6 +16,11 @@ Status RandomScenarioConfig::validate() const {
   if (!(crossing_probability >= 0 && crossing_probability <= 1) || !(cart_probability >= 0 && cart_probability <= 1) ||
       !(moving_probability >= 0 && moving_probability <= 1) || !(curve_probability >= 0 && curve_probability <= 1))
     return {StatusCode::invalid_argument, "probabilities must lie in [0, 1]"};
+  if (!(same_way_probability >= 0 && same_way_probability <= 1)) return {StatusCode::invalid_argument, "probabilities must lie in [0, 1]"};
+  if (other_agv_planners.empty()) return {StatusCode::invalid_argument, "other_agv_planners needs at least one planner"};
+  for (const std::string& p : other_agv_planners)
+    if (p != "blind" && p != "tentacle-rule" && p != "drl" && p != "self")
+      return {StatusCode::invalid_argument, "other AGV planner '" + p + "' is not blind | tentacle-rule | drl | self"};
   const double widest = 0.5 * aisle_width + obstacle_radius;  // gap beside an obstacle on the wall
   if (!(min_gap > 0) || min_gap >= widest)
     return {StatusCode::invalid_argument, "min_gap must be positive and leave room for obstacles"};
@@ -121,20 +126,25 @@ Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
   }
 
   // Oncoming AGVs: start beyond the goal on the left half and drive back
-  // along the path, offset to their right.
+  // along the path, offset to their right. Same-way AGVs: start ahead of the
+  // ego on the right half and drive on to the aisle's end.
   for (int i = 0; i < cfg.other_agvs; ++i) {
-    const double s_start = std::min(gp.length(), s0 + cfg.goal_distance + 1.0 + 1.5 * i);
-    const double offset = 0.5 * half;
     AgvSpec a;
-    for (double s = s_start; s > -2.0; s -= 0.5) {
+    const bool same_way = rng.bernoulli(cfg.same_way_probability);
+    const double s_start = same_way ? std::min(gp.length() - 1.0, s0 + 1.5 + 1.2 * i) : std::min(gp.length(), s0 + cfg.goal_distance + 1.0 + 1.5 * i);
+    const double offset = (same_way ? -0.4 : 0.5) * half;
+    const double direction = same_way ? 1.0 : -1.0;
+    for (double s = s_start; same_way ? s < gp.length() + 2.0 : s > -2.0; s += 0.5 * direction) {
       const double sc_s = std::clamp(s, 0.0, gp.length());
       const Vec2 t = gp.tangent_at(sc_s);
       a.path.push_back(gp.point_at(sc_s) + (s - sc_s) * t + offset * left_normal(t));
     }
     const Vec2 t = gp.tangent_at(s_start);
     const Vec2 p = std::get<Vec2>(a.path.front());
-    a.start = {p.x, p.y, std::atan2(-t.y, -t.x)};
+    a.start = {p.x, p.y, std::atan2(direction * t.y, direction * t.x)};
     a.speed = cfg.other_agv_speed;
+    a.planner = cfg.other_agv_planners[static_cast<std::size_t>(rng.uniform() * static_cast<double>(cfg.other_agv_planners.size())) %
+                                       cfg.other_agv_planners.size()];
     sc.agvs.push_back(std::move(a));
   }
   return sc;

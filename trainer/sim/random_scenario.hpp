@@ -3,6 +3,8 @@
 // aisle, round obstacles of radius 0.5 m, the local target 5 m ahead of the
 // start, and a random path, start pose and obstacle layout per seed.
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "sim/scenario.hpp"
 
@@ -20,8 +22,10 @@ struct RandomScenarioConfig {
   double start_heading = 0.2;     // |heading error| at the start, at most [rad]
   double moving_probability = 0.0;  // chance that an obstacle moves
   double max_obstacle_speed = 0.2;  // [m/s]
-  int other_agvs = 0;               // oncoming AGVs on the other side of the aisle
+  int other_agvs = 0;               // oncoming AGVs on the other side of the aisle (or ahead, see below)
   double other_agv_speed = 0.3;
+  std::vector<std::string> other_agv_planners{"blind"};  // each AGV's planner drawn from these (AgvSpec::planner)
+  double same_way_probability = 0.0;  // chance that an AGV drives ahead of the ego the same way instead of oncoming
   // People and carts (waypoint obstacles, sim/obstacle_motion.hpp):
   double crossing_probability = 0.0;  // a person (r 0.3 m, 0.8-1.3 m/s) crossing the aisle ahead, from a random side
   double cart_probability = 0.0;      // a cart (r 0.4 m, 0.15-0.3 m/s) ahead, driving along the aisle the same way

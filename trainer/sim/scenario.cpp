@@ -173,8 +173,8 @@ Scenario parse(const YAML::Node& root) {
       if (agvs[i]["speed"]) a.speed = bounded(positive(agvs[i], "speed", k + ".speed"), agvs[i]["speed"], k + ".speed", 0.0, kMaxSpeed);
       if (const YAML::Node p = agvs[i]["planner"]) {
         a.planner = p.IsScalar() ? p.Scalar() : "";
-        if (a.planner != "blind" && a.planner != "tentacle-rule" && a.planner != "drl")
-          fail(p, k + ".planner", "expected blind | tentacle-rule | drl");
+        if (a.planner != "blind" && a.planner != "tentacle-rule" && a.planner != "drl" && a.planner != "self")
+          fail(p, k + ".planner", "expected blind | tentacle-rule | drl | self");
       }
       if (const YAML::Node m = agvs[i]["model"]) {
         if (!m.IsScalar() || m.Scalar().empty()) fail(m, k + ".model", "expected an ONNX file name");

@@ -30,8 +30,10 @@ struct ObstacleSpec {
 
 // Another AGV in the aisle, driving its own path. `planner`: "blind" (pure
 // pursuit, sees nothing: the default, today's meaning of every file),
-// "tentacle-rule" or "drl" (`model`, default the shipped actor); the last
-// two see with their own laser and have a safety stop (sim/agent_driver.hpp).
+// "tentacle-rule", "drl" (`model`, default the shipped actor) or "self" (the
+// planner being evaluated, as the paper trains: every AGV a dynamic obstacle
+// to the others); all but blind see with their own laser, have a safety stop
+// (sim/agent_driver.hpp) and park at their path end.
 struct AgvSpec {
   Pose2 start;
   std::vector<PathItem> path;
