@@ -17,10 +17,14 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
   if (!model) return Status{StatusCode::invalid_argument, "planner: no model"};
   AGV_RETURN_IF_ERROR(cfg.spec.validate());
   AGV_RETURN_IF_ERROR(cfg.action.validate());
-  if (Status s = check_model_contract(*model, cfg.spec, cfg.action); !s.ok()) return ModelError(s, ModelFault::contract_mismatch);
+  PlannerConfig chosen = cfg;
+  const auto declared = model->metadata().find(metadata_keys::state_spec_hash);
+  for (int v = 1; declared != model->metadata().end() && v <= StateSpec::kLatestVersion; ++v)
+    if (declared->second == hash_to_hex(cfg.spec.with_version(v).hash())) chosen.spec = cfg.spec.with_version(v);
+  if (Status s = check_model_contract(*model, chosen.spec, chosen.action); !s.ok()) return ModelError(s, ModelFault::contract_mismatch);
   if (cfg.require_self_test)
     if (auto t = run_model_self_test(model, cfg.self_test); !t.ok()) return t.error();
-  return Planner(std::move(model), cfg);
+  return Planner(std::move(model), chosen);
 }
 
 Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg)
@@ -31,10 +35,11 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
 }
 
 Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed,
-                         double goal_s) {
+                         double goal_s, double stamp) {
   Decision d;
   const Clock::time_point t0 = Clock::now();
-  d.status = builder_.build({scan, pose, speed, &path, goal_s}, state_);
+  if (stamp < 0.0) stamp = std::chrono::duration<double>(t0.time_since_epoch()).count();
+  d.status = builder_.build({scan, pose, speed, &path, goal_s, stamp}, state_);
   const Clock::time_point t1 = Clock::now();
   if (!d.status.ok()) {  // bad input: a stop, with the reason
     last_speed_ = 0.0;

@@ -21,6 +21,9 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   beam_sin_.resize(n);
   xs_.resize(n);
   ys_.resize(n);
+  previous_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
+  range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
+  closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   for (int i = 0; i < n; ++i) {
     const double a = spec_.laser.mount_yaw + spec_.laser.angle(i);
     beam_cos_[i] = static_cast<float>(std::cos(a));
@@ -51,6 +54,31 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
     float& m = sector_min[static_cast<std::size_t>(i) * sectors / beams];
     m = std::min(m, normalized);
   }
+}
+
+double StateBuilder::sector_angle(int k) const {
+  const int beams = spec_.laser.beams, sectors = spec_.sectors;
+  const int first = (k * beams + sectors - 1) / sectors, last = ((k + 1) * beams + sectors - 1) / sectors - 1;  // beams i with i * sectors / beams == k
+  return spec_.laser.mount_yaw + spec_.laser.angle((first + std::max(first, last)) / 2);
+}
+
+// S_motion (v2) and the closing speeds, from this scan's sector minima and
+// the previous scan's: a rate is only taken between two scans with known
+// stamps at most max_gap apart, and only where both saw a return.
+void StateBuilder::update_motion(const Observation& obs, std::span<const float> sector_min, std::span<float> state) {
+  const double range_max = spec_.laser.range_max, dt = obs.stamp - previous_stamp_;
+  const bool usable = have_previous_ && obs.stamp >= 0.0 && dt > 1e-3 && dt <= spec_.max_gap;
+  for (int k = 0; k < spec_.sectors; ++k) {
+    range_[k] = static_cast<float>(sector_min[k] * range_max);
+    const bool seen = sector_min[k] < 0.999f && previous_[k] < 0.999f * range_max;
+    const double rate = usable && seen ? (range_[k] - previous_[k]) / dt : 0.0;  // [m/s], < 0: closer
+    if (spec_.version >= 2) state[spec_.motion_offset() + k] = clampf(rate / spec_.rate_scale, -2.0, 2.0);
+    // A standing point at bearing a closes at v cos(a) while the AGV drives.
+    closing_[k] = static_cast<float>(std::max(0.0, -rate - obs.speed * std::cos(sector_angle(k))));
+  }
+  std::copy(range_.begin(), range_.end(), previous_.begin());
+  previous_stamp_ = obs.stamp;
+  have_previous_ = obs.stamp >= 0.0;
 }
 
 void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose) {
@@ -89,6 +117,7 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
 
   // S_obs: sector minima, then the free length of each reference tentacle.
   scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
+  update_motion(obs, state.subspan(0, spec_.sectors), state);
   collect_near_edges(path, obs.pose);
   const TentacleFamily& fam = spec_.tentacles;
   float* free_s = state.data() + spec_.free_length_offset();

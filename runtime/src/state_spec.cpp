@@ -1,6 +1,7 @@
 #include "agv/state_spec.hpp"
 
 #include <cstdio>
+#include <string>
 
 #include "agv/fnv1a.hpp"
 
@@ -32,12 +33,15 @@ Status StateSpec::validate() const {
     return {StatusCode::invalid_argument, "sectors must be in [1, beams]"};
   if (!(speed_max > 0) || !(lookahead > 0) || !(next_gap > 0))
     return {StatusCode::invalid_argument, "speed_max, lookahead and next_gap must be positive"};
+  if (version < 1 || version > kLatestVersion)
+    return {StatusCode::invalid_argument, "state spec version " + std::to_string(version) + " is not 1 or 2"};
+  if (!(rate_scale > 0) || !(max_gap > 0)) return {StatusCode::invalid_argument, "rate_scale and max_gap must be positive"};
   return Status::Ok();
 }
 
 std::string StateSpec::describe() const {
   std::string d = "agv-state;";
-  append(d, "version", kVersion);
+  append(d, "version", version);
   append(d, "laser.angle_min", laser.angle_min);
   append(d, "laser.angle_max", laser.angle_max);
   append(d, "laser.beams", laser.beams);
@@ -57,6 +61,10 @@ std::string StateSpec::describe() const {
   append(d, "speed_max", speed_max);
   append(d, "lookahead", lookahead);
   append(d, "next_gap", next_gap);
+  if (version >= 2) {  // v1's text (and hash) stay exactly as they were
+    append(d, "motion.rate_scale", rate_scale);
+    append(d, "motion.max_gap", max_gap);
+  }
   return d;
 }
 

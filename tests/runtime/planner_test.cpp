@@ -198,5 +198,43 @@ TEST(Planner, RefusesModelsThatDoNotMatch) {
   EXPECT_FALSE(Planner::create(nullptr, cfg).ok());
 }
 
+// --- state v2 and the motion-aware shield ---------------------------------------
+
+TEST(Planner, TakesTheStateVersionOfTheModel) {
+  PlannerConfig v2;
+  v2.spec = v2.spec.with_version(2);
+  const auto model = compile(constant_actor(v2, straight_ahead(v2)));
+  auto planner = Planner::create(model, PlannerConfig{});  // a vehicle configured with the defaults (v1)
+  ASSERT_TRUE(planner.ok()) << planner.status().to_string();
+  EXPECT_EQ(planner->config().spec.version, 2);
+  EXPECT_EQ(planner->last_state().size(), static_cast<std::size_t>(v2.spec.size()));
+  const GlobalPath path = straight_path();
+  const Decision d = planner->decide(scan_of(v2, {1, 0, 0}, {}), {1, 0, 0}, path, 0.5, -1.0, 0.0);
+  EXPECT_TRUE(d.status.ok());
+  EXPECT_GT(d.speed, 0.0);
+}
+
+// A person walking at the AGV is waited for, whatever the policy chose; a box
+// standing at the same distance is not.
+TEST(Planner, TheShieldStopsForSomethingClosingInNotForSomethingStanding) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  auto run = [&](bool person) {
+    auto planner = std::move(Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg)).value();
+    Decision d;
+    for (int i = 0; i < 3; ++i) {
+      const Pose2 pose{1.0 + 0.05 * i, 0, 0};
+      const double x = person ? 3.2 - 1.1 * 0.1 * i : 3.2;  // walking at 1.1 m/s towards the AGV
+      d = planner.decide(scan_of(cfg, pose, {Circle{{x, 0.0}, 0.3}}), pose, path, 0.5, -1.0, 0.1 * i);
+    }
+    return d;
+  };
+  const Decision walking = run(true), standing = run(false);
+  EXPECT_TRUE(walking.shield_intervened);
+  EXPECT_EQ(walking.speed, 0.0);
+  EXPECT_FALSE(standing.shield_intervened);
+  EXPECT_GT(standing.speed, 0.0);
+}
+
 }  // namespace
 }  // namespace agv

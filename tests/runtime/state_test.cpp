@@ -137,5 +137,71 @@ TEST_F(Fixture, GoalCapsTheTarget) {
   EXPECT_NEAR(ego[6], 0.5 / 1.5, 1e-6);  // the goal 0.5 m ahead, not the 1.5 m lookahead
 }
 
+// --- state v2: motion ----------------------------------------------------------
+
+// The ranges of the default laser at `pose` seeing one circle.
+std::vector<float> scan_of_circle(const StateSpec& spec, const Pose2& pose, Vec2 centre, double radius) {
+  const LaserConfig& l = spec.laser;
+  std::vector<float> r(l.beams, std::numeric_limits<float>::infinity());
+  const Vec2 origin = to_world(pose, l.mount);
+  for (int i = 0; i < l.beams; ++i) {
+    const double a = pose.theta + l.mount_yaw + l.angle(i);
+    const Vec2 d{std::cos(a), std::sin(a)};
+    const Vec2 oc = centre - origin;
+    const double t = dot(oc, d), q = dot(oc, oc) - t * t;
+    if (t > 0 && q <= radius * radius) r[i] = static_cast<float>(t - std::sqrt(radius * radius - q));
+  }
+  return r;
+}
+
+TEST(StateSpec, Version2AddsMotionAndLeavesVersion1AsItWas) {
+  const StateSpec v1, v2 = StateSpec{}.with_version(2);
+  EXPECT_EQ(hash_to_hex(v1.hash()), "0x08aa8e8b721d09b4") << "v1 models keep loading";
+  EXPECT_NE(v1.hash(), v2.hash());
+  EXPECT_EQ(v2.size(), v1.size() + v1.sectors);
+  EXPECT_EQ(v2.motion_offset(), v1.size()) << "v1 is a prefix of v2";
+  EXPECT_TRUE(v2.validate().ok());
+  EXPECT_FALSE(StateSpec{}.with_version(3).validate().ok());
+}
+
+TEST(StateBuilderMotion, SomethingClosingInShowsAsANegativeRateAndAGapResetsIt) {
+  const StateSpec spec = StateSpec{}.with_version(2);
+  const GlobalPath path = straight_path();
+  StateBuilder b(spec);
+  std::vector<float> state(spec.size());
+  const Pose2 pose{2, 0, 0};  // standing still; a person walks at it at 1 m/s
+  auto at = [&](double x, double stamp) {
+    const auto scan = scan_of_circle(spec, pose, {x, 0.0}, 0.3);
+    EXPECT_TRUE(b.build({scan, pose, 0.0, &path, -1, stamp}, state).ok());
+  };
+  const int ahead = spec.sectors / 2;  // the sector straight ahead
+  at(6.0, 10.0);
+  EXPECT_EQ(state[spec.motion_offset() + ahead], 0.0f) << "no previous scan";
+  at(5.9, 10.1);
+  EXPECT_NEAR(state[spec.motion_offset() + ahead], -1.0 / spec.rate_scale, 0.05);
+  EXPECT_NEAR(b.sector_closing()[ahead], 1.0, 0.1);
+  for (int k = 0; k < spec.sectors; ++k)
+    if (k != ahead && k != ahead - 1) EXPECT_EQ(state[spec.motion_offset() + k], 0.0f) << "sector " << k << " saw nothing";
+  at(5.8, 11.0);  // 0.9 s later: more than max_gap
+  EXPECT_EQ(state[spec.motion_offset() + ahead], 0.0f);
+  at(5.7, 10.5);  // the clock went back
+  EXPECT_EQ(state[spec.motion_offset() + ahead], 0.0f);
+}
+
+TEST(StateBuilderMotion, ADrivingAgvDoesNotSeeAStandingObstacleCloseIn) {
+  const StateSpec spec = StateSpec{}.with_version(2);
+  const GlobalPath path = straight_path();
+  StateBuilder b(spec);
+  std::vector<float> state(spec.size());
+  for (int i = 0; i < 3; ++i) {
+    const Pose2 pose{2.0 + 0.05 * i, 0, 0};  // 0.5 m/s towards a box at x = 4
+    const auto scan = scan_of_circle(spec, pose, {4.0, 0.0}, 0.3);
+    ASSERT_TRUE(b.build({scan, pose, 0.5, &path, -1, 0.1 * i}, state).ok());
+  }
+  const int ahead = spec.sectors / 2;
+  EXPECT_NEAR(state[spec.motion_offset() + ahead], -0.5 / spec.rate_scale, 0.05) << "the range closes at the AGV's speed";
+  EXPECT_NEAR(b.sector_closing()[ahead], 0.0, 0.05) << "but the box itself does not move";
+}
+
 }  // namespace
 }  // namespace agv

@@ -239,7 +239,7 @@ int run_vehicle(const VehicleArgs& a) {
     while (env->outcome() == sim::Outcome::running && !g_vehicle_stop.load() && elapsed() < a.seconds) {
       env->scan(scan);
       dds::SlotEntry* e = slot.acquire();  // one model for the whole decision
-      const Decision d = e->planner.decide(scan, env->pose(), env->path(), env->speed(), env->goal_s());
+      const Decision d = e->planner.decide(scan, env->pose(), env->path(), env->speed(), env->goal_s(), env->time_s());
       versions_used.insert(e->model_version);
       latencies.push_back(d.timings.total_us);
       const sim::StepResult r = env->step(d.curvature, d.speed);

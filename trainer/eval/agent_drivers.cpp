@@ -16,8 +16,8 @@ class PolicyDriver : public sim::AgentDriver {
 
   sim::DriveCommand drive(const sim::AgentView& v) override {
     if (!prepared_) builder_.prepare(v.path), prepared_ = true;
-    if (!builder_.build({v.scan, v.pose, v.speed, &v.path, v.goal_s}, state_).ok()) return {};  // bad input: stop
-    const policies::Command c = policy_->act({v.scan, builder_, state_, v.path, v.pose, v.goal_s});
+    if (!builder_.build({v.scan, v.pose, v.speed, &v.path, v.goal_s, v.stamp}, state_).ok()) return {};  // bad input: stop
+    const policies::Command c = policy_->act({v.scan, builder_, state_, v.path, v.pose, v.goal_s, v.stamp});
     return {c.curvature, c.speed};
   }
 

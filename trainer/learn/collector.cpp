@@ -7,8 +7,8 @@ namespace agv::learn {
 
 Collector::Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
                      const ActionDecodeConfig& action, std::uint64_t seed)
-    : scenarios_(scenarios), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)), builder_(spec_),
-      rng_(seed) {
+    : scenarios_(scenarios), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)),
+      builders_(static_cast<std::size_t>(envs), StateBuilder(spec_)), rng_(seed) {
   ranges_.resize(spec_.laser.beams);
   next_state_.resize(spec_.size());
   states_.resize(spec_.size(), envs);
@@ -31,6 +31,7 @@ sim::Environment Collector::draw_environment() {
 
 void Collector::reset(std::size_t i) {
   envs_[i] = draw_environment();
+  builders_[i].reset_history();
   running_[i] = {};
   observe(i, {states_.col(static_cast<Eigen::Index>(i)).data(), static_cast<std::size_t>(spec_.size())});
 }
@@ -38,7 +39,7 @@ void Collector::reset(std::size_t i) {
 void Collector::observe(std::size_t i, std::span<float> out) {
   sim::Environment& env = envs_[i];
   env.scan(ranges_);
-  (void)builder_.build({ranges_, env.pose(), env.speed(), &env.path(), env.goal_s()}, out);
+  (void)builders_[i].build({ranges_, env.pose(), env.speed(), &env.path(), env.goal_s(), env.time_s()}, out);
 }
 
 void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, std::vector<EpisodeResult>& finished) {

@@ -42,7 +42,7 @@ class Collector {
   sim::EnvConfig env_cfg_;
   ActionDecodeConfig action_;
   StateSpec spec_;
-  StateBuilder builder_;
+  std::vector<StateBuilder> builders_;  // one per environment: S_motion is each one's own history
   sim::Rng rng_;
   std::vector<sim::Environment> envs_;
   std::vector<EpisodeResult> running_;

@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "agv/state_spec.hpp"
 #include "config/yaml_section.hpp"
 #include "files/small_file.hpp"
 
@@ -18,7 +19,7 @@ std::string TrainConfig::describe() const {
   o << ";gamma=" << learner.gamma << ";tau=" << learner.tau << ";lr=" << learner.actor_lr << "," << learner.critic_lr
     << ";batch=" << learner.batch_size << ";buffer=" << buffer_size << ";warmup=" << warmup_steps
     << ";ratio=" << inserts_per_update << ";reward=" << reward.w_tangent << "," << reward.w_normal << "," << reward.collision << ","
-    << reward.w_zone << "," << reward.stop_cost;
+    << reward.w_zone << "," << reward.stop_cost << ";state=v" << state_version;
   return o.str();
 }
 
@@ -42,7 +43,7 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     if (top.has("env")) {
       const config::Section e(top.child("env"), "env", path,
                               {"envs_per_worker", "obstacles_min", "obstacles_max", "curve_probability", "moving_probability", "other_agvs",
-                               "crossing_probability", "cart_probability"});
+                               "crossing_probability", "cart_probability", "state_version"});
       e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
       e.integer("obstacles_min", c.scenarios.obstacles_min, 0, 32);
       e.integer("obstacles_max", c.scenarios.obstacles_max, 0, 32);
@@ -51,6 +52,7 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
       e.integer("other_agvs", c.scenarios.other_agvs, 0, 8);
       e.number("crossing_probability", c.scenarios.crossing_probability, 0.0, 1.0);
       e.number("cart_probability", c.scenarios.cart_probability, 0.0, 1.0);
+      e.integer("state_version", c.state_version, 1, agv::StateSpec::kLatestVersion);
       if (c.scenarios.obstacles_max < c.scenarios.obstacles_min)
         e.fail(e.child("obstacles_max"), "env.obstacles_max", "is below env.obstacles_min");
     }

@@ -24,6 +24,7 @@ struct TrainConfig {
   int envs_per_worker = 8;
   sim::RandomScenarioConfig scenarios;
   sim::RewardConfig reward;
+  int state_version = 1;  // env.state_version: 2 adds S_motion (per-sector range rates)
   LearnerConfig learner;
   std::size_t buffer_size = 1000000;
   long warmup_steps = 5000;

@@ -17,6 +17,7 @@ struct PolicyInput {
   const GlobalPath& path;
   Pose2 pose;
   double goal_s = 0.0;
+  double stamp = -1.0;            // when the scan was taken [s] (simulated time)
 };
 
 struct Command {

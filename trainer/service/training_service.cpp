@@ -33,6 +33,13 @@ using learn::Mlp;
 
 std::uint64_t worker_seed(std::uint64_t seed, int worker) { return seed * 0x9e3779b97f4a7c15ULL + 7919ULL * (worker + 1); }
 
+sim::EnvConfig env_config(const learn::TrainConfig& cfg) {
+  sim::EnvConfig e;
+  e.reward = cfg.reward;
+  e.state_version = cfg.state_version;
+  return e;
+}
+
 RateLimiterConfig limiter_config(const learn::TrainConfig& cfg, std::size_t workers) {
   RateLimiterConfig r;
   r.warmup = static_cast<std::uint64_t>(std::max<long>(cfg.warmup_steps, cfg.learner.batch_size));
@@ -53,14 +60,13 @@ struct WorkerShare {
 class Run {
  public:
   Run(const learn::TrainConfig& cfg, const TrainOptions& opts, const std::function<void(const ExportedModel&)>& on_export)
-      : cfg_(cfg), opts_(opts), on_export_(on_export), spec_(sim::state_spec_for(env_cfg_)), learner_rng_(cfg.seed),
+      : cfg_(cfg), opts_(opts), on_export_(on_export), env_cfg_(env_config(cfg)), spec_(sim::state_spec_for(env_cfg_)), learner_rng_(cfg.seed),
         init_rng_(cfg.seed ^ 0xa5a5a5a5ULL), learner_(spec_.size(), action_.size(), cfg.learner, init_rng_),
         replay_(cfg.buffer_size, spec_.size(), action_.size()), limiter_(limiter_config(cfg, workers())) {
     export_cfg_.out_dir = opts.out_dir;
     export_cfg_.spec = spec_;
     export_cfg_.action = action_;
     export_cfg_.validation = eval::validation_mix(cfg.eval_episodes);
-    env_cfg_.reward = cfg.reward;
     export_cfg_.metadata = {{"agv.algorithm", cfg.learner.td3 ? "td3" : "ddpg"}, {"agv.seed", std::to_string(cfg.seed)}};
   }
 

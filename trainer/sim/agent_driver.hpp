@@ -19,6 +19,7 @@ struct AgentView {
   const GlobalPath& path;          // its own global path
   std::span<const float> scan;     // its own laser, this step
   double goal_s = 0.0;             // it drives to its path's end
+  double stamp = 0.0;              // simulated time of the scan [s]
 };
 
 struct DriveCommand {

@@ -13,6 +13,7 @@ StateSpec state_spec_for(const EnvConfig& cfg) {
   spec.laser = cfg.laser;
   spec.zones = cfg.zones;
   spec.speed_max = cfg.speed;
+  spec.version = cfg.state_version;
   return spec;
 }
 
@@ -130,7 +131,7 @@ DriveCommand Environment::drive_agent(std::size_t i) {
       for (const Segment& s : cfg_.body.sides(agvs_[j].pose)) seen.push_back(s);
   std::vector<float> ranges(static_cast<std::size_t>(cfg_.laser.beams));
   scanner_.scan(a.pose, circles_, seen, &rng_, ranges);
-  DriveCommand c = a.driver->drive({a.pose, a.speed_now, a.path, ranges, a.path.length()});
+  DriveCommand c = a.driver->drive({a.pose, a.speed_now, a.path, ranges, a.path.length(), time_s()});
   if (!std::isfinite(c.curvature) || !std::isfinite(c.speed) || c.speed < 0.0) c = {};
   if (protective_field_blocked(field_, cfg_.body, cfg_.laser, ranges, c.speed)) c.speed = 0.0;
   return c;

@@ -35,6 +35,7 @@ struct EnvConfig {
   double path_spacing = 0.05;  // densification before smoothing [m]
   double timeout_factor = 3.0; // max steps = factor * goal_distance / (v dt)
   double other_agv_lookahead = 1.0;  // pure pursuit for the other AGVs [m]
+  int state_version = 1;             // of the state a policy trained here sees (StateSpec::version)
 };
 
 // The state spec that matches a simulator configuration (same laser, zones
@@ -102,6 +103,7 @@ class Environment {
   double speed() const { return speed_; }
   double goal_s() const { return goal_s_; }
   int steps() const { return steps_; }
+  double time_s() const { return cfg_.dt * steps_; }  // simulated time: the stamp of this step's scan
   int max_steps() const { return max_steps_; }
   Outcome outcome() const { return outcome_; }
   const std::optional<Contact>& contact() const { return contact_; }

@@ -21,7 +21,8 @@ ModelRollout::ModelRollout(ModelSlot& slot, std::shared_ptr<const CompiledModel>
     : slot_(slot),
       cfg_(cfg),
       rollout_(rollout),
-      ring_(kRing * static_cast<std::size_t>(cfg.spec.size())),
+      stride_(static_cast<std::size_t>(cfg.spec.with_version(StateSpec::kLatestVersion).size())),
+      ring_(kRing * stride_),
       active_model_(std::move(initial)),
       highest_(initial_version),
       active_version_(initial_version) {}
@@ -32,11 +33,11 @@ void ModelRollout::observe(const Decision& d, std::span<const float> state, bool
   if (d.stop) stops_.fetch_add(1, std::memory_order_relaxed);
   if (contact) contacts_.fetch_add(1, std::memory_order_relaxed);
   if (!trial_open_.load(std::memory_order_acquire) || !d.status.ok()) return;
-  const std::size_t size = static_cast<std::size_t>(cfg_.spec.size());
-  if (state.size() != size) return;
+  if (state.size() > stride_) return;
   const std::uint64_t head = ring_head_.load(std::memory_order_relaxed);
   if (head - ring_tail_.load(std::memory_order_acquire) >= kRing) return;  // the poller is behind: skip this state
-  std::copy(state.begin(), state.end(), ring_.begin() + static_cast<std::ptrdiff_t>((head % kRing) * size));
+  float* slot = ring_.data() + (head % kRing) * stride_;
+  std::fill(std::copy(state.begin(), state.end(), slot), slot + stride_, 0.0f);
   ring_head_.store(head + 1, std::memory_order_release);
 }
 
@@ -72,11 +73,10 @@ void ModelRollout::offer(std::unique_ptr<SlotEntry> candidate) {
 }
 
 void ModelRollout::drain_states() {
-  const std::size_t size = static_cast<std::size_t>(cfg_.spec.size());
   std::uint64_t tail = ring_tail_.load(std::memory_order_relaxed);
   const std::uint64_t head = ring_head_.load(std::memory_order_acquire);
   for (; tail < head; ++tail) {
-    if (trial_) trial_->observe(std::span<const float>(ring_.data() + (tail % kRing) * size, size));
+    if (trial_) trial_->observe(std::span<const float>(ring_.data() + (tail % kRing) * stride_, stride_));
     ring_tail_.store(tail + 1, std::memory_order_release);
   }
 }

@@ -51,9 +51,12 @@ VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_versi
     return Rejection{RejectReason::bad_version, "version " + std::to_string(h.version) + " outside [1, " + std::to_string(kMaxModelVersion) + "]"};
   if (h.version <= current_version)
     return Rejection{RejectReason::downgrade, "version " + std::to_string(h.version) + " is not above " + std::to_string(current_version)};
-  if (h.state_spec_hash != hash_to_hex(cfg.planner.spec.hash()))
+  // Any state version of this vehicle's sensor and zones (the Planner builds the model's own).
+  bool known_spec = false;
+  for (int v = 1; v <= StateSpec::kLatestVersion; ++v) known_spec = known_spec || h.state_spec_hash == hash_to_hex(cfg.planner.spec.with_version(v).hash());
+  if (!known_spec)
     return Rejection{RejectReason::spec_mismatch, "state spec " + h.state_spec_hash + " differs from this vehicle's " +
-                                                      hash_to_hex(cfg.planner.spec.hash())};
+                                                      hash_to_hex(cfg.planner.spec.hash()) + " (and its other versions)"};
   LoadOptions opts;
   opts.max_model_bytes = cfg.max_model_bytes;
   auto model = CompiledModel::load_bytes(msg.onnx, opts);

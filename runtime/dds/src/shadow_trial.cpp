@@ -1,5 +1,6 @@
 #include "agv/dds/shadow_trial.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -11,7 +12,10 @@ ShadowTrial::ShadowTrial(std::shared_ptr<const CompiledModel> candidate, std::sh
 
 ShadowTrial::Choice ShadowTrial::judge(Session& session, std::span<const float> state) {
   Choice c;
-  if (!session.run(state, out_).ok()) return {false, true, false};
+  const std::size_t size = static_cast<std::size_t>(session.model().inputs()[0].size());
+  input_.assign(size, 0.0f);
+  std::copy_n(state.begin(), std::min(size, state.size()), input_.begin());
+  if (!session.run(input_, out_).ok()) return {false, true, false, false};
   for (float v : out_) c.ok = c.ok && std::isfinite(v) && v >= -1.0f && v <= 1.0f;
   if (!c.ok) return c;
   const Action a = decode_action(out_, cfg_.action);
@@ -32,7 +36,7 @@ ShadowTrial::Choice ShadowTrial::judge(Session& session, std::span<const float> 
 }
 
 void ShadowTrial::observe(std::span<const float> state) {
-  if (done() || state.size() != static_cast<std::size_t>(cfg_.spec.size())) return;
+  if (done() || state.size() < static_cast<std::size_t>(cfg_.spec.motion_offset())) return;
   const Choice cand = judge(candidate_, state), act = judge(active_, state);
   ++figures_.decisions;
   figures_.bad_outputs += !cand.ok;

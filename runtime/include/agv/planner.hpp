@@ -46,7 +46,10 @@ class Planner {
  public:
   // Refuses a model whose contract metadata or sizes differ from `cfg`
   // (ModelFault::contract_mismatch; status mismatch or invalid_argument), or
-  // that fails its self-test (self_test_failed, out_of_range). Each check runs once.
+  // that fails its self-test (self_test_failed, out_of_range). Each check runs
+  // once. The state version is the model's: cfg.spec with the version whose
+  // hash the model carries (a v1 model gets v1 states, a v2 model v2), so a
+  // vehicle configured once drives models of either version.
   static Result<Planner, ModelError> create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg = {});
 
   const PlannerConfig& config() const { return cfg_; }
@@ -57,7 +60,11 @@ class Planner {
   // `speed` defaults to the last commanded speed; `goal_s` caps p_target
   // (default: the path end).
   Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path);
-  Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed, double goal_s);
+  // `stamp`: when the scan was taken [s] on any monotonic clock (S_motion and
+  // the shield's closing speeds come from the time between scans); < 0: now,
+  // on the planner's steady clock.
+  Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
+                  double stamp = -1.0);
 
   double last_speed() const { return last_speed_; }
   const StateBuilder& state_builder() const { return builder_; }

@@ -4,6 +4,13 @@
 // collision zone D_s meets an obstacle or an edge within braking distance,
 // take the nearest tentacle by curvature whose D_s is fully clear, else the
 // nearest that is clear for the braking distance, else stop.
+//
+// Motion-aware: a return ahead (within ttc_half_angle of the heading) that
+// moves towards the AGV by itself (StateBuilder::sector_closing, the AGV's own
+// motion taken out) faster than min_closing_speed, with less than
+// time_to_contact seconds until it reaches the body, stops the AGV: a person
+// walking into the aisle is waited for, whatever the policy chose. It stays
+// a veto: the shield never drives where the policy did not choose to.
 #include "agv/action.hpp"
 #include "agv/state_builder.hpp"
 
@@ -15,6 +22,10 @@ struct ShieldConfig {
   double latency = 0.1;           // [s]: one control period before braking starts
   double body_front = 0.3;        // [m] from o to the front face (L_r / 2)
   double margin = 0.1;            // [m]
+  bool motion_aware = true;
+  double time_to_contact = 1.5;   // [s]
+  double min_closing_speed = 0.3; // [m/s] of the return itself
+  double ttc_half_angle = 0.7;    // [rad] either side of the heading
 
   // Free D_s length needed to stop in time from speed v.
   double braking_distance(double v) const {
@@ -24,6 +35,7 @@ struct ShieldConfig {
 
 struct ShieldResult {
   bool intervened = false;
+  bool closing = false;    // stopped for something moving towards the AGV
   int k = 0;               // the tentacle taken (of the action's family)
   double curvature = 0.0;
   double speed = 0.0;      // 0 when it stops

@@ -18,6 +18,7 @@ struct Observation {
   double speed = 0.0;             // [m/s]
   const GlobalPath* path = nullptr;
   double goal_s = -1.0;           // arc length of the local goal; < 0: the path end
+  double stamp = -1.0;            // [s] when the scan was taken, any monotonic clock; < 0: unknown
 };
 
 class StateBuilder {
@@ -34,6 +35,14 @@ class StateBuilder {
   std::span<const float> points_x() const { return xs_; }  // laser returns, body frame
   std::span<const float> points_y() const { return ys_; }
   const PathProjection& projection() const { return projection_; }
+  // How fast each sector's nearest return closed in between the last two
+  // scans [m/s], positive = closer, with the AGV's own motion taken out
+  // (for the shield's time to contact); 0 without a usable previous scan.
+  std::span<const float> sector_closing() const { return closing_; }
+  std::span<const float> sector_range() const { return range_; }  // [m] the last scan's sector minima
+  double sector_angle(int k) const;  // centre of sector k, body frame [rad]
+  // Forgets the previous scan (S_motion and closing speeds start from 0).
+  void reset_history() { have_previous_ = false; }
   // Free lengths of D_s and D_b along any curvature against the last scan
   // and the nearby aisle edges.
   ZoneFreeLengths free_lengths_for(double curvature) const;
@@ -47,6 +56,11 @@ class StateBuilder {
   std::vector<float> xs_, ys_;
   std::vector<Segment> near_edges_;         // body frame
   PathProjection projection_;
+  // History for S_motion and the closing speeds (fixed size: no allocation).
+  std::vector<float> previous_, range_, closing_;
+  double previous_stamp_ = 0.0;
+  bool have_previous_ = false;
+  void update_motion(const Observation& obs, std::span<const float> sector_min, std::span<float> state);
 };
 
 }  // namespace agv

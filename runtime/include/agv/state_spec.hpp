@@ -13,6 +13,13 @@
 //   S_edge    2            distance to the left and right edge / aisle_width
 //   xi_target 4            target point p_target and the next path point
 //                          p'_target in the body frame / lookahead
+//   S_motion  sectors      (version 2 only) the rate of change of each sector
+//                          minimum between the last two scans / rate_scale,
+//                          in [-2, 2]: negative when something closes in.
+//                          0 after a gap in time (max_gap) and on the first
+//                          scan. Version 1 has no S_motion: a v1 model sees
+//                          one scan, so it cannot tell a moving thing from a
+//                          standing one.
 // p_target is the path point `lookahead` ahead of the AGV's projection
 // (capped at the local goal), p'_target `next_gap` beyond it.
 #include <cstdint>
@@ -25,8 +32,9 @@
 namespace agv {
 
 struct StateSpec {
-  static constexpr int kVersion = 1;
+  static constexpr int kLatestVersion = 2;
 
+  int version = 1;          // 1 or 2 (adds S_motion)
   LaserConfig laser;
   int sectors = 12;
   TentacleFamily tentacles{0.5, 1.6, 15};  // reference family for the free-length features
@@ -34,11 +42,20 @@ struct StateSpec {
   double speed_max = 0.5;   // [m/s]
   double lookahead = 1.5;   // [m]
   double next_gap = 0.5;    // [m]
+  double rate_scale = 2.0;  // [m/s] S_motion normalization (v2)
+  double max_gap = 0.5;     // [s] a longer time between scans resets S_motion (v2)
 
   Status validate() const;
-  int size() const { return sectors + 2 * tentacles.n + 4 + 2 + 4; }
+  int size() const { return motion_offset() + (version >= 2 ? sectors : 0); }
   int free_length_offset() const { return sectors; }
   int ego_offset() const { return sectors + 2 * tentacles.n; }
+  int motion_offset() const { return ego_offset() + 4 + 2 + 4; }
+  // The same sensor, zones and tentacles with another version's features.
+  StateSpec with_version(int v) const {
+    StateSpec s = *this;
+    s.version = v;
+    return s;
+  }
   // Canonical one-line description; the hash is taken over it.
   std::string describe() const;
   std::uint64_t hash() const;

@@ -99,6 +99,7 @@ class ModelRollout {
   std::atomic<std::uint64_t> decisions_{0}, interventions_{0}, stops_{0}, contacts_{0};
   std::atomic<bool> trial_open_{false};
   static constexpr std::size_t kRing = 64;
+  std::size_t stride_;  // the largest state of any version; shorter states are zero-filled
   std::vector<float> ring_;
   std::atomic<std::uint64_t> ring_head_{0}, ring_tail_{0};
 

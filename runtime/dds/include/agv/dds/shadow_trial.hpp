@@ -14,6 +14,11 @@
 // distance; an off-path decision is a curvature more than
 // `off_path_curvature` from the one that reaches p_target (xi_target in the
 // state; pure pursuit: 2 y / (x^2 + y^2)).
+//
+// The states are the active model's; a candidate of another state version
+// gets them in its own layout: v1 is a prefix of v2, so a v1 candidate is
+// judged exactly and a v2 candidate beside a v1 model sees S_motion = 0 (a
+// still world) during its trial.
 #include <memory>
 #include <optional>
 #include <span>
@@ -58,6 +63,7 @@ class ShadowTrial {
     bool ok = true, stop = false, veto = false, off_path = false;
   };
   Choice judge(Session& session, std::span<const float> state);
+  std::vector<float> input_;  // the state in the judged model's layout
 
   PlannerConfig cfg_;
   ShadowConfig shadow_;
