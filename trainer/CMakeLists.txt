@@ -7,7 +7,7 @@
 # only folders its target links (PUBLIC where its headers need them, PRIVATE
 # otherwise): `learn/` cannot include `eval/`, `export/` or `service/`.
 find_package(yaml-cpp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(benchmark REQUIRED)
@@ -88,7 +88,7 @@ agv_folder(agv_export export
 agv_folder(agv_viz viz
   SOURCES viz/scene_png.cpp viz/plot_png.cpp viz/training_reward.cpp
   PUBLIC agv_eval opencv_core
-  PRIVATE agv_files agv_sim opencv_imgproc opencv_imgcodecs)
+  PRIVATE agv_files agv_sim opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 # Learning algorithms only: MLP, Adam, replay, DDPG/TD3, collector, checkpoints.
 agv_folder(agv_learn learn

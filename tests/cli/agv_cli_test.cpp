@@ -252,6 +252,33 @@ TEST(AgvOnnx, TheContractCheckRefusesACorruptedWeightAndStampRenumbers) {
   std::filesystem::remove(stamped);
 }
 
+// A moving scene as a video (MJPG .avi, one frame per step) and as a
+// picture with every mover's track.
+TEST(AgvSim, AMovingSceneBecomesAVideo) {
+  const std::string dir = std::string(AGV_TEST_TMP) + "/video_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string scene = dir + "/crossing.yaml";
+  std::ofstream(scene) << "aisle_width: 2.0\npath: [[0, 0], [10, 0]]\nstart: {x: 0.5, y: 0}\n"
+                          "obstacles:\n  - {x: 5, y: 1.6, r: 0.3, path: [[5, -1.8]], speed: 1.0, start_time: 3}\n";
+  const CommandResult r = agv("sim --scenario " + scene + " --video " + dir + "/episode.avi --png " + dir + "/episode.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames at 10 per second"), std::string::npos) << r.out;
+  std::ifstream avi(dir + "/episode.avi", std::ios::binary);
+  std::string head(12, '\0');
+  avi.read(head.data(), 12);
+  EXPECT_EQ(head.substr(0, 4), "RIFF");
+  EXPECT_EQ(head.substr(8, 4), "AVI ");
+  EXPECT_GT(std::filesystem::file_size(dir + "/episode.avi"), 20000u);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/episode.avi.partial.avi"));
+  const CommandResult mp4 = agv("sim --scenario " + scene + " --video " + dir + "/episode.mp4");
+  EXPECT_EQ(mp4.exit_code, 2);
+  EXPECT_NE(mp4.err.find(".avi"), std::string::npos) << mp4.err;
+  const CommandResult nowhere = agv("sim --scenario " + scene + " --video /nonexistent-dir/x.avi");
+  EXPECT_NE(nowhere.exit_code, 0);
+  EXPECT_NE(nowhere.err.find("cannot write video"), std::string::npos) << nowhere.err;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(AgvHelp, EverySubcommandHasHelp) {
   for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run", "onnx stamp", "train", "eval", "keygen", "push", "vehicle",
                           "fleet", "worker", "figures"}) {

@@ -1,5 +1,6 @@
 // agv sim: one episode of a scripted policy, reported as text or JSON, with an
 // optional picture of the run.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -18,7 +19,7 @@ namespace {
 struct SimArgs {
   std::string scenario;
   std::string policy = "tentacle-rule";
-  std::string png;
+  std::string png, video;
   std::uint64_t seed = 1;
   bool json = false;
   int fan_every = 30;
@@ -41,14 +42,21 @@ int run_sim(const SimArgs& a) {
   const sim::Environment initial = *env;
   std::unique_ptr<policies::Policy> policy = std::move(make_policy()).value();
   StateBuilder builder(spec);
-  const eval::EpisodeRecord rec = eval::run_episode(*env, *policy, builder, {a.png.empty() ? 0 : a.fan_every});
+  const bool moving = !initial.other_agvs().empty() ||
+                      std::any_of(initial.obstacles().begin(), initial.obstacles().end(), [](const sim::MovingCircle& m) { return m.motion.moves(); });
+  eval::EpisodeOptions opts;
+  opts.fan_every = a.png.empty() ? 0 : a.fan_every;
+  opts.record_frames = !a.video.empty() || (!a.png.empty() && moving);
+  const eval::EpisodeRecord rec = eval::run_episode(*env, *policy, builder, opts);
 
+  const std::string title = scenario->name + "  policy " + policy->name() + "  outcome " + sim::to_string(rec.outcome);
   if (!a.png.empty()) {
-    const std::string title = scenario->name + "  policy " + policy->name() + "  outcome " + sim::to_string(rec.outcome);
     const cv::Mat img = viz::render_scene(initial, {{policy->name(), rec.trajectory, viz::layer_color(0)}}, rec.fans,
-                                          {90.0, title});
+                                          {90.0, title}, rec.frames);
     if (Status s = viz::write_png(a.png, img); !s.ok()) return fail(s);
   }
+  if (!a.video.empty())
+    if (Status s = viz::write_video(a.video, initial, rec, {60.0, title}); !s.ok()) return fail(s);
   if (a.json) {
     std::cout << to_json(rec).dump() << "\n";
   } else {
@@ -58,6 +66,7 @@ int run_sim(const SimArgs& a) {
     std::printf("\nreward: tangent %.2f  normal %.2f  collision %.2f  zone %.2f  wait %.2f  total %.2f\n",
                 rec.reward.tangent, rec.reward.normal, rec.reward.collision, rec.reward.zone, rec.reward.wait, rec.reward.total());
     if (!a.png.empty()) std::printf("picture: %s\n", a.png.c_str());
+    if (!a.video.empty()) std::printf("video: %s (%zu frames at 10 per second)\n", a.video.c_str(), rec.frames.size());
   }
   return 0;
 }
@@ -70,7 +79,8 @@ Runner add_sim_command(CLI::App& app) {
   sub->add_option("--scenario", args->scenario, "Scenario YAML file, shipped scenario name, or 'random'")->required();
   sub->add_option("--policy", args->policy, "straight | tentacle-rule")
       ->check(CLI::IsMember({"straight", "tentacle-rule"}));
-  sub->add_option("--png", args->png, "Write a picture of the episode to this PNG file");
+  sub->add_option("--png", args->png, "Write a picture of the episode to this PNG file (with every mover's track)");
+  sub->add_option("--video", args->video, "Write the episode as a video to this .avi file (MJPG, 10 frames per second)");
   sub->add_option("--seed", args->seed, "Seed for --scenario random")->check(seed_check());
   sub->add_option("--fan-every", args->fan_every, "Draw the tentacle fan every N steps in the PNG")->check(CLI::Range(1, 100000));
   sub->add_flag("--json", args->json, "Print one JSON object: outcome, collision, steps, trajectory, reward");

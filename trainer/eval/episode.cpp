@@ -25,6 +25,14 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
   std::vector<float> ranges(builder.spec().laser.beams);
   std::vector<float> state(builder.spec().size());
   rec.trajectory.push_back(env.pose());
+  auto record_frame = [&] {
+    if (!opts.record_frames) return;
+    SceneFrame f;
+    for (const sim::MovingCircle& m : env.obstacles()) f.obstacles.push_back(m.circle);
+    for (const sim::OtherAgv& a : env.other_agvs()) f.agvs.push_back(a.pose);
+    rec.frames.push_back(std::move(f));
+  };
+  record_frame();
   builder.prepare(env.path());
   while (env.outcome() == sim::Outcome::running) {
     env.scan(ranges);
@@ -42,6 +50,7 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
     const sim::StepResult r = env.step(cmd.curvature, cmd.speed);
     rec.reward += r.reward;
     rec.trajectory.push_back(env.pose());
+    record_frame();
   }
   rec.outcome = env.outcome();
   rec.contact = env.contact();

@@ -18,6 +18,12 @@ struct FanSnapshot {
   int chosen = -1;
 };
 
+// Where everything that moves was after a step (for videos and motion figures).
+struct SceneFrame {
+  std::vector<Circle> obstacles;
+  std::vector<Pose2> agvs;
+};
+
 struct EpisodeRecord {
   sim::Outcome outcome = sim::Outcome::running;
   std::optional<sim::Contact> contact;
@@ -28,6 +34,7 @@ struct EpisodeRecord {
   sim::RewardTerms reward;
   std::vector<FanSnapshot> fans;
   std::vector<float> states;  // every state_every-th state, one after the other
+  std::vector<SceneFrame> frames;  // with record_frames: the start, then one per step
   // The other AGVs that drive themselves (not blind): how many, how many
   // reached their path end, how many touched anything.
   int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;
@@ -36,6 +43,7 @@ struct EpisodeRecord {
 struct EpisodeOptions {
   int fan_every = 0;    // record the fan every this many steps (0: never)
   int state_every = 0;  // record the state every this many steps (0: never)
+  bool record_frames = false;  // record every mover's position at every step
 };
 
 EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, StateBuilder& builder,

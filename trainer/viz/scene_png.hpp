@@ -24,8 +24,19 @@ struct SceneOptions {
 };
 
 // `env` is drawn as it was created (obstacles at their start positions).
+// `frames` (EpisodeOptions::record_frames), when given, add every mover's
+// track, darker as time goes on, and its last position.
 cv::Mat render_scene(const sim::Environment& env, const std::vector<TrajectoryLayer>& layers,
-                     const std::vector<eval::FanSnapshot>& fans, const SceneOptions& opts = {});
+                     const std::vector<eval::FanSnapshot>& fans, const SceneOptions& opts = {},
+                     const std::vector<eval::SceneFrame>& frames = {});
+
+// The episode as it was after step `t`: movers where they were, the ego's
+// trajectory so far and its body (one frame of a video).
+cv::Mat render_moment(const sim::Environment& initial, const eval::EpisodeRecord& rec, std::size_t t, const SceneOptions& opts);
+
+// Every step of `rec` (recorded with record_frames) as a video at 10 frames
+// per second: MJPG in an .avi file (OpenCV's own writer, no codec needed).
+Status write_video(const std::string& path, const sim::Environment& initial, const eval::EpisodeRecord& rec, const SceneOptions& opts);
 
 // Writes a PNG; a clear status when the file cannot be written.
 Status write_png(const std::string& path, const cv::Mat& image);
