@@ -60,6 +60,7 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   d.speed = s.speed;
   d.stop = s.speed == 0.0;
   d.shield_intervened = s.intervened;
+  d.blind_sectors = builder_.blind_sectors();
   d.timings = {micros(t0, t1), micros(t1, t2), micros(t2, t3), micros(t0, t3)};
   last_speed_ = d.speed;
   return d;

@@ -24,6 +24,7 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   previous_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
+  invalid_.assign(static_cast<std::size_t>(spec_.sectors), 0);
   for (int i = 0; i < n; ++i) {
     const double a = spec_.laser.mount_yaw + spec_.laser.angle(i);
     beam_cos_[i] = static_cast<float>(std::cos(a));
@@ -39,12 +40,23 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
   const LaserConfig& laser = spec_.laser;
   const int beams = laser.beams, sectors = spec_.sectors;
   std::fill(sector_min.begin(), sector_min.end(), 1.0f);
+  // Invalid beams per sector first: isolated ones are dropped, a blind
+  // sector's are obstacles at range_min.
+  std::fill(invalid_.begin(), invalid_.end(), 0);
+  for (int i = 0; i < beams; ++i) invalid_[static_cast<std::size_t>(i) * sectors / beams] += classify_range(ranges[i], laser) == BeamReading::unknown;
+  blind_sectors_ = 0;
+  for (int k = 0; k < sectors; ++k) {
+    const int in_sector = ((k + 1) * beams + sectors - 1) / sectors - (k * beams + sectors - 1) / sectors;
+    const bool blind = invalid_[k] > laser.blind_share * in_sector;
+    invalid_[k] = blind;  // from here on: whether sector k is blind
+    blind_sectors_ += blind;
+  }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float mx = static_cast<float>(laser.mount.x), my = static_cast<float>(laser.mount.y);
   for (int i = 0; i < beams; ++i) {
     float r = ranges[i];
     switch (classify_range(r, laser)) {
-      case BeamReading::unknown: r = static_cast<float>(laser.range_min); break;
+      case BeamReading::unknown: r = invalid_[static_cast<std::size_t>(i) * sectors / beams] ? static_cast<float>(laser.range_min) : nan; break;
       case BeamReading::no_return: r = nan; break;
       case BeamReading::hit: break;
     }

@@ -22,6 +22,7 @@ Status LaserConfig::validate() const {
     return {StatusCode::invalid_argument, "laser angles must satisfy angle_min <= angle_max <= angle_min + 2 pi"};
   if (!(range_min >= 0.0) || !(range_max > range_min) || !std::isfinite(range_max))
     return {StatusCode::invalid_argument, "laser ranges must satisfy 0 <= range_min < range_max < inf"};
+  if (!(blind_share >= 0.0 && blind_share <= 1.0)) return {StatusCode::invalid_argument, "laser blind_share must be in [0, 1]"};
   return Status::Ok();
 }
 

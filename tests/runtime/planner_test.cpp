@@ -129,8 +129,15 @@ TEST(Planner, NanScanIsUnknownAndStopsNeverPropagates) {
   const Decision d = planner->decide(scan, {2, 0, 0}, path, 0.5, -1);
   ASSERT_TRUE(d.status.ok());
   EXPECT_TRUE(d.stop);
+  EXPECT_EQ(d.blind_sectors, cfg.spec.sectors) << "the decision says why";
   for (float v : planner->last_state()) EXPECT_TRUE(std::isfinite(v));
   EXPECT_TRUE(std::isfinite(d.curvature));
+  // One NaN beam straight ahead: dropped, the AGV drives on.
+  std::vector<float> one_bad = scan_of(cfg, {2, 0, 0}, {});
+  one_bad[one_bad.size() / 2] = std::numeric_limits<float>::quiet_NaN();
+  const Decision on = planner->decide(one_bad, {2, 0, 0}, path, 0.5, -1);
+  EXPECT_FALSE(on.stop);
+  EXPECT_EQ(on.blind_sectors, 0);
 }
 
 TEST(Planner, BadInputIsAStopWithAReason) {

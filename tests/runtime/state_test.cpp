@@ -96,15 +96,29 @@ TEST_F(Fixture, ObstacleAheadShortensTheStraightTentacle) {
   EXPECT_NEAR(state[sector], 1.0 / spec.laser.range_max, 1e-6);
 }
 
-TEST_F(Fixture, NanAndNegativeRangesAreReadAsNearObstaclesNeverPropagated) {
-  for (std::size_t i = 0; i < ranges.size(); i += 7) ranges[i] = std::numeric_limits<float>::quiet_NaN();
-  ranges[5] = -1.0f;
+// REP 117: an invalid reading is not an obstacle. Isolated ones are dropped;
+// a sector mostly invalid is blind, and unknown is occupied.
+TEST_F(Fixture, IsolatedBadBeamsAreDroppedABlindSectorIsOccupied) {
+  const int mid = spec.laser.beams / 2;
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), 0.0f, -std::numeric_limits<float>::infinity(), 0.04f}) {
+    ranges.assign(ranges.size(), std::numeric_limits<float>::infinity());
+    ranges[mid] = bad;  // one bad beam straight ahead
+    StateBuilder b(spec);
+    ASSERT_TRUE(b.build({ranges, Pose2{2, 0, 0}, 0.5, &path, -1}, state).ok());
+    for (float v : state) EXPECT_TRUE(std::isfinite(v));
+    EXPECT_EQ(state[spec.free_length_offset() + spec.tentacles.middle()], 1.0f) << bad << ": straight ahead is still clear";
+    EXPECT_EQ(b.blind_sectors(), 0);
+  }
+  // Every other beam of the sector ahead invalid (50 % > 25 %): blind.
+  ranges.assign(ranges.size(), std::numeric_limits<float>::infinity());
+  const int sector = mid * spec.sectors / spec.laser.beams;
+  for (int i = 0; i < spec.laser.beams; ++i)
+    if (i * spec.sectors / spec.laser.beams == sector && i % 2 == 0) ranges[i] = std::numeric_limits<float>::quiet_NaN();
   StateBuilder b(spec);
   ASSERT_TRUE(b.build({ranges, Pose2{2, 0, 0}, 0.5, &path, -1}, state).ok());
-  for (float v : state) EXPECT_TRUE(std::isfinite(v));
-  const float* free_s = state.data() + spec.free_length_offset();
-  EXPECT_LT(free_s[spec.tentacles.middle()], 0.5f);  // unknown is occupied: the AGV must be cautious
-  EXPECT_NEAR(state[0], spec.laser.range_min / spec.laser.range_max, 1e-6);
+  EXPECT_EQ(b.blind_sectors(), 1);
+  EXPECT_LT(state[spec.free_length_offset() + spec.tentacles.middle()], 0.5f) << "unknown is occupied";
+  EXPECT_NEAR(state[sector], spec.laser.range_min / spec.laser.range_max, 1e-6);
 }
 
 TEST_F(Fixture, RejectsMismatchedInputs) {

@@ -17,6 +17,8 @@ struct LaserConfig {
   double range_max = 8.0;   // [m]
   Vec2 mount{0.3, 0.0};     // front of the default 0.6 m body
   double mount_yaw = 0.0;
+  // How the vehicle reads invalid beams (not a feature: outside the spec hash).
+  double blind_share = 0.25;  // a sector with more invalid beams than this is blind
 
   Status validate() const;
   double angle(int i) const {
@@ -25,9 +27,12 @@ struct LaserConfig {
 };
 
 // How a raw range reading is read. ROS convention: +inf means no return within
-// range. NaN, negative or below range_min means the beam could not be trusted;
-// it is read as an obstacle at range_min (unknown is occupied), so a broken
-// sensor makes the AGV cautious rather than blind.
+// range. NaN, negative or below range_min means the beam could not be trusted
+// (REP 117: invalid, not an obstacle). An isolated invalid beam is dropped (a
+// speck of dust must not stop the AGV); when more than `blind_share` of a
+// sector's beams are invalid, the sector is blind and each of them is read as
+// an obstacle at range_min (unknown is occupied), so a broken sensor makes the
+// AGV cautious rather than blind.
 enum class BeamReading { hit, no_return, unknown };
 
 inline BeamReading classify_range(float r, const LaserConfig& cfg) {

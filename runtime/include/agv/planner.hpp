@@ -38,6 +38,7 @@ struct Decision {
   double speed = 0.0;       // [m/s]; 0 = stop
   bool stop = true;
   bool shield_intervened = false;
+  int blind_sectors = 0;    // sectors of this scan too full of invalid beams to see (read as occupied)
   Action action;            // what the actor chose, before the shield
   DecisionTimings timings;
 };

@@ -40,6 +40,7 @@ class StateBuilder {
   // (for the shield's time to contact); 0 without a usable previous scan.
   std::span<const float> sector_closing() const { return closing_; }
   std::span<const float> sector_range() const { return range_; }  // [m] the last scan's sector minima
+  int blind_sectors() const { return blind_sectors_; }  // sectors the last scan could not see (laser_scan.hpp)
   double sector_angle(int k) const;  // centre of sector k, body frame [rad]
   // Forgets the previous scan (S_motion and closing speeds start from 0).
   void reset_history() { have_previous_ = false; }
@@ -58,6 +59,8 @@ class StateBuilder {
   PathProjection projection_;
   // History for S_motion and the closing speeds (fixed size: no allocation).
   std::vector<float> previous_, range_, closing_;
+  std::vector<int> invalid_;  // per sector, in the last scan
+  int blind_sectors_ = 0;
   double previous_stamp_ = 0.0;
   bool have_previous_ = false;
   void update_motion(const Observation& obs, std::span<const float> sector_min, std::span<float> state);
