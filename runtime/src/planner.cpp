@@ -1,6 +1,7 @@
 #include "agv/planner.hpp"
 
 #include <chrono>
+#include <cmath>
 
 #include "agv/model_contract.hpp"
 #include "agv/model_self_test.hpp"
@@ -12,6 +13,18 @@ using Clock = std::chrono::steady_clock;
 double micros(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
 
 }  // namespace
+
+const char* to_string(DecisionReason r) {
+  switch (r) {
+    case DecisionReason::bad_input: return "bad_input";
+    case DecisionReason::arrived: return "arrived";
+    case DecisionReason::off_path: return "off_path";
+    case DecisionReason::shield_stop: return "shield_stop";
+    case DecisionReason::policy_stop: return "policy_stop";
+    case DecisionReason::driving: return "driving";
+  }
+  return "unknown";
+}
 
 Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg) {
   if (!model) return Status{StatusCode::invalid_argument, "planner: no model"};
@@ -58,8 +71,13 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   d.tentacle = s.k;
   d.curvature = s.curvature;
   d.speed = s.speed;
-  d.stop = s.speed == 0.0;
   d.shield_intervened = s.intervened;
+  d.reason = d.action.stop ? DecisionReason::policy_stop : s.speed == 0.0 ? DecisionReason::shield_stop : DecisionReason::driving;
+  // The path says where to go only near it and before its end.
+  const PathProjection& p = builder_.projection();
+  if (std::abs(p.lateral) > cfg_.max_off_path) d.reason = DecisionReason::off_path, d.speed = 0.0;
+  if (p.s >= path.length() - cfg_.arrival_tolerance) d.reason = DecisionReason::arrived, d.speed = 0.0;
+  d.stop = d.speed == 0.0;
   d.blind_sectors = builder_.blind_sectors();
   d.timings = {micros(t0, t1), micros(t1, t2), micros(t2, t3), micros(t0, t3)};
   last_speed_ = d.speed;

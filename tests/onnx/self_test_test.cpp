@@ -117,7 +117,9 @@ TEST(SelfTest, TheGoldenSetActivatesEveryUnitTheCandidatesReach) {
   int reachable = 0;
   for (int k = 0; k < 256; ++k) {
     reachable += by_candidates(k) > 0;
-    if (by_candidates(k) > 0) EXPECT_GT(by_golden(k), 0) << "unit " << k << " is reached by a candidate but by no golden state";
+    if (by_candidates(k) > 0) {
+      EXPECT_GT(by_golden(k), 0) << "unit " << k << " is reached by a candidate but by no golden state";
+    }
   }
   EXPECT_LE(g.uncovered, 256 - reachable);  // the synthetic states may reach a few more
   EXPECT_GT(reachable, 200);

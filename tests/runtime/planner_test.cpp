@@ -243,5 +243,35 @@ TEST(Planner, TheShieldStopsForSomethingClosingInNotForSomethingStanding) {
   EXPECT_GT(standing.speed, 0.0);
 }
 
+// Every decision says why it drives or stops; at the end of its path the AGV
+// stops (it used to drive on), and far from its path too.
+TEST(Planner, DecisionsSayWhyTheyDriveOrStop) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();  // 20 m
+  auto drive = [&](const std::vector<float>& action, Pose2 pose, std::vector<Circle> circles = {}) {
+    auto planner = std::move(Planner::create(compile(constant_actor(cfg, action)), cfg)).value();
+    return planner.decide(scan_of(cfg, pose, circles), pose, path, 0.5, -1.0, 0.0);
+  };
+  const auto ahead = straight_ahead(cfg);
+  EXPECT_EQ(drive(ahead, {2, 0, 0}).reason, DecisionReason::driving);
+  const Decision at_end = drive(ahead, {20.2, 0, 0});
+  EXPECT_EQ(at_end.reason, DecisionReason::arrived);
+  EXPECT_EQ(at_end.speed, 0.0);
+  EXPECT_EQ(drive(ahead, {19.0, 0, 0}).reason, DecisionReason::driving);
+  const Decision far = drive(ahead, {5, 10, 0});
+  EXPECT_EQ(far.reason, DecisionReason::off_path);
+  EXPECT_EQ(far.speed, 0.0);
+  std::vector<float> stop = ahead;
+  stop.back() = 1.0f;  // the stop output above its threshold
+  EXPECT_EQ(drive(stop, {2, 0, 0}).reason, DecisionReason::policy_stop);
+  // A wall of obstacles across the aisle just ahead: nothing is safe.
+  const Decision blocked = drive(ahead, {2, 0, 0}, {Circle{{2.55, -0.6}, 0.3}, Circle{{2.55, 0.0}, 0.3}, Circle{{2.55, 0.6}, 0.3}});
+  EXPECT_EQ(blocked.reason, DecisionReason::shield_stop);
+  auto planner = std::move(Planner::create(compile(constant_actor(cfg, ahead)), cfg)).value();
+  const std::vector<float> short_scan(3, 1.0f);
+  EXPECT_EQ(planner.decide(short_scan, {2, 0, 0}, path).reason, DecisionReason::bad_input);
+  EXPECT_STREQ(to_string(DecisionReason::arrived), "arrived");
+}
+
 }  // namespace
 }  // namespace agv

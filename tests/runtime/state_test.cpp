@@ -194,8 +194,11 @@ TEST(StateBuilderMotion, SomethingClosingInShowsAsANegativeRateAndAGapResetsIt) 
   at(5.9, 10.1);
   EXPECT_NEAR(state[spec.motion_offset() + ahead], -1.0 / spec.rate_scale, 0.05);
   EXPECT_NEAR(b.sector_closing()[ahead], 1.0, 0.1);
-  for (int k = 0; k < spec.sectors; ++k)
-    if (k != ahead && k != ahead - 1) EXPECT_EQ(state[spec.motion_offset() + k], 0.0f) << "sector " << k << " saw nothing";
+  for (int k = 0; k < spec.sectors; ++k) {
+    if (k != ahead && k != ahead - 1) {
+      EXPECT_EQ(state[spec.motion_offset() + k], 0.0f) << "sector " << k << " saw nothing";
+    }
+  }
   at(5.8, 11.0);  // 0.9 s later: more than max_gap
   EXPECT_EQ(state[spec.motion_offset() + ahead], 0.0f);
   at(5.7, 10.5);  // the clock went back

@@ -23,6 +23,8 @@ struct PlannerConfig {
   StateSpec spec;
   ActionDecodeConfig action;
   ShieldConfig shield;
+  double arrival_tolerance = 0.0;  // [m] of arc length short of the path's end where it has arrived and stops (0: at the end)
+  double max_off_path = 2.0;       // [m] from the path: beyond it, stop (the path no longer describes where the AGV is)
   bool require_self_test = true;  // refuse models that fail agv/model_self_test.hpp (digest, bounds, golden set)
   SelfTestLimits self_test;
 };
@@ -31,8 +33,20 @@ struct DecisionTimings {
   double state_us = 0, forward_us = 0, shield_us = 0, total_us = 0;
 };
 
+// Why a decision drives or stops, in order of precedence.
+enum class DecisionReason {
+  bad_input,    // the scan, pose or path could not be used (status says how): stop
+  arrived,      // within arrival_tolerance of the path's end: stop
+  off_path,     // farther than max_off_path from the path: stop
+  shield_stop,  // the shield found nothing safe, or something closing in: stop
+  policy_stop,  // the actor chose to stop
+  driving,      // on the actor's tentacle, or the shield's nearest safe one (shield_intervened)
+};
+const char* to_string(DecisionReason r);
+
 struct Decision {
   Status status;            // not ok: bad input; the command is then a stop
+  DecisionReason reason = DecisionReason::bad_input;
   int tentacle = 0;         // index in the action's family
   double curvature = 0.0;   // [1/m]
   double speed = 0.0;       // [m/s]; 0 = stop
