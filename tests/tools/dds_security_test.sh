@@ -10,18 +10,20 @@ bash "$src/scripts/dds-security" "$work/sec" trainer vehicle-1 >/dev/null 2>&1
 "$agv" keygen --out "$work/k" >/dev/null
 domain=$(( (RANDOM % 200) + 1 ))
 plain="file://$src/proto/cyclonedds-loopback.xml"
-CYCLONEDDS_URI="file://$work/sec/vehicle-1.xml" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
-  --seconds 16 --realtime --json > "$work/secure_vehicle.jsonl" 2>&1 &
-CYCLONEDDS_URI="$plain" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
-  --seconds 16 --realtime --json > "$work/plain_vehicle.jsonl" 2>&1 &
-# The shipped model renumbered (vehicles only take versions above their own).
+# The shipped model renumbered (vehicles only take versions above their own),
+# before the vehicles start: stamping drives 40 validation scenes (slow under ASan).
 "$agv" onnx stamp "$src/models/agv_actor.onnx" --out "$work/v500.onnx" --version 500 >/dev/null
 "$agv" onnx stamp "$src/models/agv_actor.onnx" --out "$work/v600.onnx" --version 600 >/dev/null
+# A short shadow trial (1 s at 10 Hz): this test is about who reaches whom.
+CYCLONEDDS_URI="file://$work/sec/vehicle-1.xml" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
+  --seconds 25 --realtime --json --shadow-decisions 10 > "$work/secure_vehicle.jsonl" 2>&1 &
+CYCLONEDDS_URI="$plain" "$agv" vehicle --scenario paper-straight --trust "$work/k.pub" --domain $domain \
+  --seconds 25 --realtime --json --shadow-decisions 10 > "$work/plain_vehicle.jsonl" 2>&1 &
 sleep 2
 # The intruder: no identity, but a validly signed model.
-CYCLONEDDS_URI="$plain" "$agv" push "$work/v500.onnx" --key "$work/k.key" --domain $domain --version 500 --wait 5 >/dev/null
+CYCLONEDDS_URI="$plain" "$agv" push "$work/v500.onnx" --key "$work/k.key" --domain $domain --version 500 --wait 8 >/dev/null
 CYCLONEDDS_URI="file://$work/sec/trainer.xml" "$agv" push "$work/v600.onnx" --key "$work/k.key" --domain $domain \
-  --version 600 --wait 6 >/dev/null
+  --version 600 --wait 12 >/dev/null
 wait
 echo "secure vehicle:"; grep -v '"episode"' "$work/secure_vehicle.jsonl"
 echo "plain vehicle:"; grep -v '"episode"' "$work/plain_vehicle.jsonl"
