@@ -3,8 +3,10 @@
 #include "learn/checkpoint.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -26,7 +28,10 @@ struct Fixture {
     d.rng_states = {1, 2, 3, 4};
     return d;
   }();
-  std::string path = ::testing::TempDir() + "/agv_checkpoint_test.bin";
+  // One file per test process: ctest runs these tests in parallel.
+  std::string path = ::testing::TempDir() + "/agv_checkpoint_test_" +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + std::to_string(getpid()) + ".bin";
+  ~Fixture() { std::remove(path.c_str()); }
 
   Status round_trip() {
     if (Status s = write_checkpoint(path, learner, data); !s.ok()) return s;
