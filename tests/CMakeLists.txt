@@ -72,6 +72,7 @@ if(AGV_BUILD_TRAINER)
     learn/mlp_test.cpp
     learn/replay_buffer_test.cpp
     learn/checkpoint_test.cpp
+    learn/self_play_test.cpp
     service/training_service_test.cpp
     eval/evaluation_test.cpp
     eval/agents_test.cpp

@@ -67,9 +67,8 @@ target_include_directories(agv_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 # Scripted baselines (tentacle rule, APF) behind the simulator's policy interface.
 agv_folder(agv_policies policies
-  SOURCES policies/scripted_policies.cpp policies/apf_policy.cpp
-  PUBLIC agv_runtime
-  PRIVATE agv_sim)
+  SOURCES policies/scripted_policies.cpp policies/apf_policy.cpp policies/policy_driver.cpp
+  PUBLIC agv_runtime agv_sim)
 
 # Episodes, metrics, suites: judging any policy, the runtime's Planner included.
 agv_folder(agv_eval eval
@@ -93,9 +92,9 @@ agv_folder(agv_viz viz
 # Learning algorithms only: MLP, Adam, replay, DDPG/TD3, collector, checkpoints.
 agv_folder(agv_learn learn
   SOURCES learn/mlp.cpp learn/replay_buffer.cpp learn/ddpg.cpp learn/train_config.cpp learn/collector.cpp
-          learn/checkpoint.cpp
+          learn/self_play.cpp learn/checkpoint.cpp
   PUBLIC agv_nn agv_sim agv_runtime
-  PRIVATE agv_config agv_files yaml-cpp Threads::Threads ${OPENBLAS_LIBRARY})
+  PRIVATE agv_policies agv_config agv_files yaml-cpp Threads::Threads ${OPENBLAS_LIBRARY})
 
 # Experience over DDS from remote workers.
 agv_folder(agv_net net

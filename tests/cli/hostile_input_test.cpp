@@ -76,6 +76,8 @@ TEST(HostileConfig, EveryBadConfigIsOneClearLineAndExitTwo) {
       {"algo", "algo: ppo\n", "key 'algo': expected one of ddpg | td3"},
       {"stop_cost", "reward:\n  stop_cost: -1\n", "key 'reward.stop_cost': -1 is outside [0, 100]"},
       {"reward_typo", "reward:\n  colision: -100\n", "key 'reward.colision': unknown key"},
+      {"planner", "env:\n  other_agv_planners: [self, drl]\n", "key 'env.other_agv_planners': expected one of blind | tentacle-rule | self"},
+      {"planners_empty", "env:\n  other_agv_planners: []\n", "key 'env.other_agv_planners': expected a list of 1 to 8 names"},
       {"order", "env:\n  obstacles_min: 3\n  obstacles_max: 1\n", "env.obstacles_max' : is below"},
   };
   for (const Case& c : cases) {

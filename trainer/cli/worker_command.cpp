@@ -57,7 +57,9 @@ int run_worker(const WorkerArgs& a) {
   auto cfg = learn::load_train_config(a.config);
   if (!cfg.ok()) return fail(cfg.status());
   const std::string id = a.id.empty() ? "worker-" + std::to_string(getpid()) : a.id;
+  const sim::EnvConfig env = cfg->env();
   PlannerConfig pc;
+  pc.spec = sim::state_spec_for(env);
   dds::ModelSlot slot(placeholder(pc));
   // A worker explores with the newest policy at once: no shadow, no probation.
   dds::ModelRollout rollout(slot, slot.acquire()->model, 0, pc, {.shadow = {.decisions = 0}, .probation = {.decisions = 0}});
@@ -85,7 +87,7 @@ int run_worker(const WorkerArgs& a) {
   auto out = net::ExperiencePublisher::create(a.domain, id, pc.spec.size(), pc.action.size(), a.batch, signer);
   if (!out.ok()) return fail(out.status());
 
-  learn::Collector collector(cfg->envs_per_worker, cfg->scenarios, sim::EnvConfig{}, pc.action, a.seed);
+  learn::Collector collector(cfg->envs_per_worker, cfg->scenarios, env, pc.action, a.seed);
   std::shared_ptr<const CompiledModel> acting_model;
   std::unique_ptr<Session> session;
   std::vector<float> in(pc.spec.size()), act(pc.action.size());

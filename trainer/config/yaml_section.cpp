@@ -106,9 +106,8 @@ void Section::boolean(const char* key, bool& out) const {
   if (!v.IsScalar() || !YAML::convert<bool>::decode(v, out)) fail(v, name(key), "expected true or false");
 }
 
-void Section::text(const char* key, std::string& out, std::initializer_list<const char*> allowed) const {
-  const YAML::Node v = node_[key];
-  if (!v) return;
+// `v` as one of `allowed`, or a failure naming them all.
+std::string Section::one_of(const char* key, const YAML::Node& v, std::initializer_list<const char*> allowed) const {
   std::string list;
   bool ok = false;
   for (const char* a : allowed) {
@@ -116,7 +115,22 @@ void Section::text(const char* key, std::string& out, std::initializer_list<cons
     ok = ok || (v.IsScalar() && v.Scalar() == a);
   }
   if (!ok) fail(v, name(key), "expected one of " + list);
-  out = v.Scalar();
+  return v.Scalar();
+}
+
+void Section::text(const char* key, std::string& out, std::initializer_list<const char*> allowed) const {
+  const YAML::Node v = node_[key];
+  if (v) out = one_of(key, v, allowed);
+}
+
+void Section::texts(const char* key, std::vector<std::string>& out, int count_max, std::initializer_list<const char*> allowed) const {
+  const YAML::Node v = node_[key];
+  if (!v) return;
+  if (!v.IsSequence() || v.size() < 1 || v.size() > static_cast<std::size_t>(count_max))
+    fail(v, name(key), "expected a list of 1 to " + std::to_string(count_max) + " names");
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < v.size(); ++i) names.push_back(one_of(key, v[i], allowed));
+  out = std::move(names);
 }
 
 void Section::sizes(const char* key, std::vector<int>& out, int count_max, long lo, long hi) const {

@@ -57,11 +57,13 @@ class Section {
   void seed(const char* key, std::uint64_t& out) const;  // 0 .. 2^64 - 1, written as a whole number
   void boolean(const char* key, bool& out) const;
   void text(const char* key, std::string& out, std::initializer_list<const char*> allowed) const;
+  void texts(const char* key, std::vector<std::string>& out, int count_max, std::initializer_list<const char*> allowed) const;
   void sizes(const char* key, std::vector<int>& out, int count_max, long lo, long hi) const;
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& what) const;
 
  private:
+  std::string one_of(const char* key, const YAML::Node& v, std::initializer_list<const char*> allowed) const;
   double read_number(const char* key, const YAML::Node& v, double lo, double hi, bool whole) const;
 
   YAML::Node node_;

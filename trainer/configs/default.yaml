@@ -12,7 +12,10 @@ env:
   obstacles_max: 3
   curve_probability: 0.5 # half the aisles have an arc, so the policy also learns to turn
   moving_probability: 0.0  # chance that each obstacle moves (constant velocity along the aisle, <= 0.2 m/s)
-  other_agvs: 0            # oncoming AGVs (path followers)
+  other_agvs: 0            # other AGVs in each scene, oncoming (or ahead, same_way_probability)
+  other_agv_planners: [blind]  # each one's planner, drawn from these: blind (a path follower) | tentacle-rule | self
+                           # (self-play: it drives with the actor being trained, as the paper trains)
+  same_way_probability: 0.0  # chance that an other AGV drives ahead the same way instead of oncoming
   crossing_probability: 0.0  # chance of a person crossing the aisle ahead (0.8-1.3 m/s)
   cart_probability: 0.0      # chance of a slow cart ahead, along the aisle
 

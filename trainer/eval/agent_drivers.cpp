@@ -2,33 +2,10 @@
 
 #include "eval/evaluation.hpp"
 #include "files/data_dir.hpp"
+#include "policies/policy_driver.hpp"
 #include "policies/scripted_policies.hpp"
 
 namespace agv::eval {
-namespace {
-
-// A simulator policy driving another AGV: builds that AGV's state from its
-// own scan, pose and path, as the ego's episode runner does.
-class PolicyDriver : public sim::AgentDriver {
- public:
-  PolicyDriver(std::unique_ptr<policies::Policy> policy, const StateSpec& spec)
-      : policy_(std::move(policy)), builder_(spec), state_(static_cast<std::size_t>(spec.size())) {}
-
-  sim::DriveCommand drive(const sim::AgentView& v) override {
-    if (!prepared_) builder_.prepare(v.path), prepared_ = true;
-    if (!builder_.build({v.scan, v.pose, v.speed, &v.path, v.goal_s, v.stamp}, state_).ok()) return {};  // bad input: stop
-    const policies::Command c = policy_->act({v.scan, builder_, state_, v.path, v.pose, v.goal_s, v.stamp});
-    return {c.curvature, c.speed};
-  }
-
- private:
-  std::unique_ptr<policies::Policy> policy_;
-  StateBuilder builder_;
-  std::vector<float> state_;
-  bool prepared_ = false;
-};
-
-}  // namespace
 
 Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario, const std::shared_ptr<const CompiledModel>& shipped,
                             const PolicyFactory* self) {
@@ -37,9 +14,7 @@ Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario
     const sim::AgvSpec& a = scenario.agvs[i];
     std::unique_ptr<policies::Policy> policy;
     if (a.planner == "tentacle-rule") {
-      policies::TentacleRuleConfig rc;
-      rc.speed = a.speed;
-      policy = policies::make_tentacle_rule_policy(spec, rc);
+      policy = policies::make_tentacle_rule_policy(spec, {.speed = a.speed});
     } else if (a.planner == "drl") {
       std::shared_ptr<const CompiledModel> model = shipped;
       if (!a.model.empty() || !model) {
@@ -61,7 +36,7 @@ Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario
     } else {
       continue;  // blind
     }
-    env.set_driver(i, std::make_shared<PolicyDriver>(std::move(policy), spec));
+    env.set_driver(i, std::make_shared<policies::PolicyDriver>(std::move(policy), spec));
   }
   return Status::Ok();
 }

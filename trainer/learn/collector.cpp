@@ -8,7 +8,8 @@ namespace agv::learn {
 Collector::Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
                      const ActionDecodeConfig& action, std::uint64_t seed)
     : scenarios_(scenarios), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)),
-      builders_(static_cast<std::size_t>(envs), StateBuilder(spec_)), rng_(seed) {
+      builders_(static_cast<std::size_t>(envs), StateBuilder(spec_)), rng_(seed),
+      current_(std::make_shared<CurrentActor>(CurrentActor{nullptr, &rng_})) {
   ranges_.resize(spec_.laser.beams);
   next_state_.resize(spec_.size());
   states_.resize(spec_.size(), envs);
@@ -24,8 +25,9 @@ sim::Environment Collector::draw_environment() {
   // Training scenarios use seeds below 2^32; evaluation draws from 2^40 up.
   for (;;) {
     const std::uint64_t seed = rng_.next() & 0xffffffffULL;
-    auto env = sim::Environment::create(sim::random_scenario(scenarios_, seed), env_cfg_);
-    if (env.ok()) return std::move(env).value();
+    const sim::Scenario scenario = sim::random_scenario(scenarios_, seed);
+    auto env = sim::Environment::create(scenario, env_cfg_);
+    if (env.ok() && attach_training_drivers(*env, scenario, current_, action_).ok()) return std::move(env).value();
   }
 }
 
@@ -43,6 +45,7 @@ void Collector::observe(std::size_t i, std::span<float> out) {
 }
 
 void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, std::vector<EpisodeResult>& finished) {
+  current_->actor = actor;
   // A = mu(S) + N, clipped to the actor's range [-1, 1] (eq. 5).
   if (actor) {
     (*actor)(states_, actions_);
@@ -72,6 +75,7 @@ void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, s
       std::copy(next_state_.begin(), next_state_.end(), states_.col(col).data());
     }
   }
+  current_->actor = nullptr;  // `actor` lives only for this call
 }
 
 }  // namespace agv::learn

@@ -1,7 +1,8 @@
 #pragma once
 // A worker's environments: steps them in lockstep with the current actor plus
 // exploration noise (eq. 5) and inserts every transition into the replay
-// buffer. One collector per worker thread; deterministic given its seed.
+// buffer. Other AGVs of a scene drive as their planner says, "self" with the
+// same actor (learn/self_play.hpp). One collector per worker thread; deterministic given its seed.
 #include <functional>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "agv/state_builder.hpp"
 #include "learn/mlp.hpp"
 #include "learn/replay_buffer.hpp"
+#include "learn/self_play.hpp"
 #include "sim/environment.hpp"
 #include "sim/random_scenario.hpp"
 
@@ -24,9 +26,10 @@ class Collector {
  public:
   Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
             const ActionDecodeConfig& action, std::uint64_t seed);
+  Collector(const Collector&) = delete;  // its self-play AGVs hold its rng
+  Collector& operator=(const Collector&) = delete;
 
-  // The policy: actions (A x E) for states (S x E), in [-1, 1].
-  using Actor = std::function<void(const Matrix& states, Matrix& actions)>;
+  using Actor = learn::Actor;
   // One step of every environment. `actor` null: uniform random actions
   // (warm-up). Finished episodes are appended to `finished`.
   void step(const Actor* actor, double sigma, TransitionSink& sink, std::vector<EpisodeResult>& finished);
@@ -44,6 +47,7 @@ class Collector {
   StateSpec spec_;
   std::vector<StateBuilder> builders_;  // one per environment: S_motion is each one's own history
   sim::Rng rng_;
+  std::shared_ptr<CurrentActor> current_;  // what self-play AGVs act with this step
   std::vector<sim::Environment> envs_;
   std::vector<EpisodeResult> running_;
   Matrix states_, actions_;   // S x E, A x E

@@ -23,6 +23,13 @@ std::string TrainConfig::describe() const {
   return o.str();
 }
 
+sim::EnvConfig TrainConfig::env() const {
+  sim::EnvConfig e;
+  e.reward = reward;
+  e.state_version = state_version;
+  return e;
+}
+
 Result<TrainConfig> load_train_config(const std::string& path) {
   auto text = files::read_small_file(path, kMaxConfigBytes);
   if (!text.ok()) return Status{text.status().code(), "config: " + text.status().message()};
@@ -43,13 +50,15 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     if (top.has("env")) {
       const config::Section e(top.child("env"), "env", path,
                               {"envs_per_worker", "obstacles_min", "obstacles_max", "curve_probability", "moving_probability", "other_agvs",
-                               "crossing_probability", "cart_probability", "state_version"});
+                               "other_agv_planners", "same_way_probability", "crossing_probability", "cart_probability", "state_version"});
       e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
       e.integer("obstacles_min", c.scenarios.obstacles_min, 0, 32);
       e.integer("obstacles_max", c.scenarios.obstacles_max, 0, 32);
       e.number("curve_probability", c.scenarios.curve_probability, 0.0, 1.0);
       e.number("moving_probability", c.scenarios.moving_probability, 0.0, 1.0);
       e.integer("other_agvs", c.scenarios.other_agvs, 0, 8);
+      e.texts("other_agv_planners", c.scenarios.other_agv_planners, 8, {"blind", "tentacle-rule", "self"});
+      e.number("same_way_probability", c.scenarios.same_way_probability, 0.0, 1.0);
       e.number("crossing_probability", c.scenarios.crossing_probability, 0.0, 1.0);
       e.number("cart_probability", c.scenarios.cart_probability, 0.0, 1.0);
       e.integer("state_version", c.state_version, 1, agv::StateSpec::kLatestVersion);

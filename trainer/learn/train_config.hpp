@@ -5,6 +5,7 @@
 
 #include "agv/status.hpp"
 #include "learn/ddpg.hpp"
+#include "sim/environment.hpp"
 #include "sim/random_scenario.hpp"
 #include "sim/reward.hpp"
 
@@ -37,6 +38,7 @@ struct TrainConfig {
   std::string source;  // the file it came from, for the model card
 
   std::string describe() const;  // canonical text: checkpoints refuse another config
+  sim::EnvConfig env() const;    // the simulator as this config trains in it (reward, state version); local and remote workers alike
 };
 
 inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;

@@ -33,13 +33,6 @@ using learn::Mlp;
 
 std::uint64_t worker_seed(std::uint64_t seed, int worker) { return seed * 0x9e3779b97f4a7c15ULL + 7919ULL * (worker + 1); }
 
-sim::EnvConfig env_config(const learn::TrainConfig& cfg) {
-  sim::EnvConfig e;
-  e.reward = cfg.reward;
-  e.state_version = cfg.state_version;
-  return e;
-}
-
 RateLimiterConfig limiter_config(const learn::TrainConfig& cfg, std::size_t workers) {
   RateLimiterConfig r;
   r.warmup = static_cast<std::uint64_t>(std::max<long>(cfg.warmup_steps, cfg.learner.batch_size));
@@ -60,7 +53,7 @@ struct WorkerShare {
 class Run {
  public:
   Run(const learn::TrainConfig& cfg, const TrainOptions& opts, const std::function<void(const ExportedModel&)>& on_export)
-      : cfg_(cfg), opts_(opts), on_export_(on_export), env_cfg_(env_config(cfg)), spec_(sim::state_spec_for(env_cfg_)), learner_rng_(cfg.seed),
+      : cfg_(cfg), opts_(opts), on_export_(on_export), env_cfg_(cfg.env()), spec_(sim::state_spec_for(env_cfg_)), learner_rng_(cfg.seed),
         init_rng_(cfg.seed ^ 0xa5a5a5a5ULL), learner_(spec_.size(), action_.size(), cfg.learner, init_rng_),
         replay_(cfg.buffer_size, spec_.size(), action_.size()), limiter_(limiter_config(cfg, workers())) {
     export_cfg_.out_dir = opts.out_dir;
@@ -340,7 +333,7 @@ class Run {
 // The replay buffer is allocated whole at the start: refuse one that does not
 // fit in this machine's memory (with room for everything else) before trying.
 Status check_replay_memory(const learn::TrainConfig& cfg) {
-  const learn::TransitionLayout row{sim::state_spec_for({}).size(), ActionDecodeConfig{}.size()};
+  const learn::TransitionLayout row{sim::state_spec_for(cfg.env()).size(), ActionDecodeConfig{}.size()};
   const double need = static_cast<double>(cfg.buffer_size) * static_cast<double>(row.stride() * sizeof(float));
   const double have = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   if (have > 0 && need > 0.75 * have) {
