@@ -20,7 +20,7 @@ int line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1
 
 }  // namespace
 
-std::optional<KeyProblem> key_problem(const YAML::Node& node, std::initializer_list<const char*> known) {
+std::optional<KeyProblem> key_problem(const YAML::Node& node, const std::vector<const char*>& known) {
   std::set<std::string> seen;
   for (const auto& kv : node) {
     const std::string key = kv.first.Scalar();
@@ -36,7 +36,7 @@ std::optional<KeyProblem> key_problem(const YAML::Node& node, std::initializer_l
   return std::nullopt;
 }
 
-Section::Section(const YAML::Node& node, std::string prefix, std::string file, std::initializer_list<const char*> known)
+Section::Section(const YAML::Node& node, std::string prefix, std::string file, const std::vector<const char*>& known)
     : node_(node), prefix_(std::move(prefix)), file_(std::move(file)) {
   if (!node_.IsMap()) fail(node_, prefix_.empty() ? "<root>" : prefix_, "expected a mapping of keys");
   if (auto p = key_problem(node_, known)) fail(p->at, name(p->key.c_str()), p->what);

@@ -35,13 +35,13 @@ struct KeyProblem {
   YAML::Node at;
   std::string key, what;
 };
-std::optional<KeyProblem> key_problem(const YAML::Node& node, std::initializer_list<const char*> known);
+std::optional<KeyProblem> key_problem(const YAML::Node& node, const std::vector<const char*>& known);
 
 class Section {
  public:
   // `node` must be a mapping; `prefix` is its dotted name ("learner"), empty
   // for the root. Refuses keys outside `known` and keys given twice.
-  Section(const YAML::Node& node, std::string prefix, std::string file, std::initializer_list<const char*> known);
+  Section(const YAML::Node& node, std::string prefix, std::string file, const std::vector<const char*>& known);
 
   bool has(const char* key) const { return static_cast<bool>(node_[key]); }
   YAML::Node child(const char* key) const { return node_[key]; }

@@ -18,6 +18,10 @@ env:
   same_way_probability: 0.0  # chance that an other AGV drives ahead the same way instead of oncoming
   crossing_probability: 0.0  # chance of a person crossing the aisle ahead (0.8-1.3 m/s)
   cart_probability: 0.0      # chance of a slow cart ahead, along the aisle
+  # mixture:                 # optional: kinds of scenes, each episode drawing one by weight; an entry sets
+  #   - {weight: 2}          # only the scene keys above that differ from these (at most 16 kinds)
+  #   - {weight: 1, moving_probability: 0.5, crossing_probability: 0.5}
+  #   - {weight: 1, obstacles_min: 0, other_agvs: 2, other_agv_planners: [self], same_way_probability: 0.5}
 
 reward:                  # eq. (3) R = r^q + r^n + r^c + r^D, plus a waiting cost r^w (sim/reward.hpp)
   tangent: 1.0           # w of r^q, progress along the path

@@ -5,9 +5,9 @@
 
 namespace agv::learn {
 
-Collector::Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
+Collector::Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfig& env_cfg,
                      const ActionDecodeConfig& action, std::uint64_t seed)
-    : scenarios_(scenarios), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)),
+    : kinds_(std::move(kinds)), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)),
       builders_(static_cast<std::size_t>(envs), StateBuilder(spec_)), rng_(seed),
       current_(std::make_shared<CurrentActor>(CurrentActor{nullptr, &rng_})) {
   ranges_.resize(spec_.laser.beams);
@@ -21,11 +21,17 @@ Collector::Collector(int envs, const sim::RandomScenarioConfig& scenarios, const
   }
 }
 
+const sim::RandomScenarioConfig& Collector::draw_kind() {
+  if (kinds_.size() == 1) return kinds_.front().scenes;  // no draw: a run without a mixture repeats as before
+  return kinds_[pick_scene_kind(kinds_, rng_.uniform())].scenes;
+}
+
 sim::Environment Collector::draw_environment() {
+  const sim::RandomScenarioConfig& kind = draw_kind();
   // Training scenarios use seeds below 2^32; evaluation draws from 2^40 up.
   for (;;) {
     const std::uint64_t seed = rng_.next() & 0xffffffffULL;
-    const sim::Scenario scenario = sim::random_scenario(scenarios_, seed);
+    const sim::Scenario scenario = sim::random_scenario(kind, seed);
     auto env = sim::Environment::create(scenario, env_cfg_);
     if (env.ok() && attach_training_drivers(*env, scenario, current_, action_).ok()) return std::move(env).value();
   }

@@ -11,6 +11,7 @@
 #include "learn/mlp.hpp"
 #include "learn/replay_buffer.hpp"
 #include "learn/self_play.hpp"
+#include "learn/train_config.hpp"
 #include "sim/environment.hpp"
 #include "sim/random_scenario.hpp"
 
@@ -24,7 +25,8 @@ struct EpisodeResult {
 
 class Collector {
  public:
-  Collector(int envs, const sim::RandomScenarioConfig& scenarios, const sim::EnvConfig& env_cfg,
+  // Each episode's scene is drawn from `kinds` by weight.
+  Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfig& env_cfg,
             const ActionDecodeConfig& action, std::uint64_t seed);
   Collector(const Collector&) = delete;  // its self-play AGVs hold its rng
   Collector& operator=(const Collector&) = delete;
@@ -37,11 +39,12 @@ class Collector {
   sim::Rng& rng() { return rng_; }
 
  private:
+  const sim::RandomScenarioConfig& draw_kind();
   sim::Environment draw_environment();
   void reset(std::size_t i);
   void observe(std::size_t i, std::span<float> out);
 
-  sim::RandomScenarioConfig scenarios_;
+  std::vector<SceneKind> kinds_;
   sim::EnvConfig env_cfg_;
   ActionDecodeConfig action_;
   StateSpec spec_;

@@ -36,6 +36,63 @@ Result<TrainConfig> load_train_config(const std::string& path) {
   return parse_train_config(*text, path);
 }
 
+namespace {
+
+// The keys of one kind of random scene, at env and in each env.mixture entry.
+const std::vector<const char*> kSceneKeys{"obstacles_min",        "obstacles_max", "curve_probability",    "moving_probability",
+                                          "other_agvs",           "other_agv_planners", "same_way_probability", "crossing_probability",
+                                          "cart_probability"};
+
+void read_scene_keys(const config::Section& e, sim::RandomScenarioConfig& sc) {
+  e.integer("obstacles_min", sc.obstacles_min, 0, 32);
+  e.integer("obstacles_max", sc.obstacles_max, 0, 32);
+  e.number("curve_probability", sc.curve_probability, 0.0, 1.0);
+  e.number("moving_probability", sc.moving_probability, 0.0, 1.0);
+  e.integer("other_agvs", sc.other_agvs, 0, 8);
+  e.texts("other_agv_planners", sc.other_agv_planners, 8, {"blind", "tentacle-rule", "self"});
+  e.number("same_way_probability", sc.same_way_probability, 0.0, 1.0);
+  e.number("crossing_probability", sc.crossing_probability, 0.0, 1.0);
+  e.number("cart_probability", sc.cart_probability, 0.0, 1.0);
+  if (sc.obstacles_max < sc.obstacles_min) e.fail(e.child("obstacles_max"), e.name("obstacles_max"), "is below " + e.name("obstacles_min"));
+}
+
+// env.mixture: a list of scene kinds, each `weight` plus the scene keys that
+// differ from env's own.
+std::vector<SceneKind> read_mixture(const config::Section& e, const sim::RandomScenarioConfig& base, const std::string& path) {
+  const YAML::Node list = e.child("mixture");
+  constexpr std::size_t kMaxKinds = 16;
+  if (!list.IsSequence() || list.size() < 1 || list.size() > kMaxKinds)
+    e.fail(list, "env.mixture", "expected a list of 1 to " + std::to_string(kMaxKinds) + " scene kinds");
+  std::vector<const char*> keys = kSceneKeys;
+  keys.push_back("weight");
+  std::vector<SceneKind> kinds;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const config::Section k(list[i], "env.mixture[" + std::to_string(i) + "]", path, keys);
+    SceneKind kind{1.0, base};
+    k.number("weight", kind.weight, 1e-6, 1e6);
+    read_scene_keys(k, kind.scenes);
+    kinds.push_back(std::move(kind));
+  }
+  return kinds;
+}
+
+}  // namespace
+
+std::size_t pick_scene_kind(const std::vector<SceneKind>& kinds, double u) {
+  double total = 0.0;
+  for (const SceneKind& k : kinds) total += k.weight;
+  double x = u * total;
+  for (std::size_t i = 0; i + 1 < kinds.size(); ++i) {
+    if (x < kinds[i].weight) return i;
+    x -= kinds[i].weight;
+  }
+  return kinds.size() - 1;
+}
+
+std::vector<SceneKind> TrainConfig::scene_kinds() const {
+  return mixture.empty() ? std::vector<SceneKind>{{1.0, scenarios}} : mixture;
+}
+
 // Every key, its bounds and its meaning: trainer/configs/default.yaml.
 Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::string& path) {
   TrainConfig c;
@@ -48,22 +105,13 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     top.text("algo", algo, {"ddpg", "td3"});
     c.learner.td3 = algo == "td3";
     if (top.has("env")) {
-      const config::Section e(top.child("env"), "env", path,
-                              {"envs_per_worker", "obstacles_min", "obstacles_max", "curve_probability", "moving_probability", "other_agvs",
-                               "other_agv_planners", "same_way_probability", "crossing_probability", "cart_probability", "state_version"});
+      std::vector<const char*> keys = kSceneKeys;
+      keys.insert(keys.end(), {"envs_per_worker", "state_version", "mixture"});
+      const config::Section e(top.child("env"), "env", path, keys);
       e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
-      e.integer("obstacles_min", c.scenarios.obstacles_min, 0, 32);
-      e.integer("obstacles_max", c.scenarios.obstacles_max, 0, 32);
-      e.number("curve_probability", c.scenarios.curve_probability, 0.0, 1.0);
-      e.number("moving_probability", c.scenarios.moving_probability, 0.0, 1.0);
-      e.integer("other_agvs", c.scenarios.other_agvs, 0, 8);
-      e.texts("other_agv_planners", c.scenarios.other_agv_planners, 8, {"blind", "tentacle-rule", "self"});
-      e.number("same_way_probability", c.scenarios.same_way_probability, 0.0, 1.0);
-      e.number("crossing_probability", c.scenarios.crossing_probability, 0.0, 1.0);
-      e.number("cart_probability", c.scenarios.cart_probability, 0.0, 1.0);
       e.integer("state_version", c.state_version, 1, agv::StateSpec::kLatestVersion);
-      if (c.scenarios.obstacles_max < c.scenarios.obstacles_min)
-        e.fail(e.child("obstacles_max"), "env.obstacles_max", "is below env.obstacles_min");
+      read_scene_keys(e, c.scenarios);
+      if (e.has("mixture")) c.mixture = read_mixture(e, c.scenarios, path);
     }
     if (top.has("reward")) {
       const config::Section r(top.child("reward"), "reward", path, {"tangent", "normal", "collision", "zone", "stop_cost"});
@@ -114,6 +162,9 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     return Status{StatusCode::invalid_argument, e.what()};
   }
   if (Status s = c.scenarios.validate(); !s.ok()) return Status{s.code(), path + ": env: " + s.message()};
+  for (std::size_t i = 0; i < c.mixture.size(); ++i)
+    if (Status s = c.mixture[i].scenes.validate(); !s.ok())
+      return Status{s.code(), path + ": env.mixture[" + std::to_string(i) + "]: " + s.message()};
   return c;
 }
 

@@ -20,10 +20,20 @@ struct NoiseConfig {
   }
 };
 
+// One kind of training scene and how often it is drawn (env.mixture).
+struct SceneKind {
+  double weight = 1.0;
+  sim::RandomScenarioConfig scenes;
+};
+
+// The kind that u in [0, 1) falls on, each kind taking its weight's share.
+std::size_t pick_scene_kind(const std::vector<SceneKind>& kinds, double u);
+
 struct TrainConfig {
   std::uint64_t seed = 1;
   int envs_per_worker = 8;
-  sim::RandomScenarioConfig scenarios;
+  sim::RandomScenarioConfig scenarios;  // the env keys; with env.mixture, what every kind starts from
+  std::vector<SceneKind> mixture;       // env.mixture: empty = every scene from `scenarios`
   sim::RewardConfig reward;
   int state_version = 1;  // env.state_version: 2 adds S_motion (per-sector range rates)
   LearnerConfig learner;
@@ -38,7 +48,8 @@ struct TrainConfig {
   std::string source;  // the file it came from, for the model card
 
   std::string describe() const;  // canonical text: checkpoints refuse another config
-  sim::EnvConfig env() const;    // the simulator as this config trains in it (reward, state version); local and remote workers alike
+  sim::EnvConfig env() const;
+  std::vector<SceneKind> scene_kinds() const;  // the mixture, or `scenarios` alone    // the simulator as this config trains in it (reward, state version); local and remote workers alike
 };
 
 inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;

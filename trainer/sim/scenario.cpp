@@ -71,7 +71,7 @@ Vec2 point(const YAML::Node& node, const std::string& key) {
 }
 
 // A mapping whose keys are all in `known`, none twice.
-void require_map(const YAML::Node& node, const std::string& key, std::initializer_list<const char*> known) {
+void require_map(const YAML::Node& node, const std::string& key, const std::vector<const char*>& known) {
   if (!node.IsMap()) fail(node, key, "expected a mapping");
   if (auto p = config::key_problem(node, known)) fail(p->at, key + "." + p->key, p->what);
 }

@@ -1,0 +1,65 @@
+// env.mixture: kinds of training scenes drawn by weight, each inheriting the
+// env keys it does not set.
+#include "learn/train_config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace agv::learn {
+namespace {
+
+const char* kMixture = R"(env:
+  obstacles_max: 2
+  crossing_probability: 0.2
+  mixture:
+    - {weight: 3}
+    - {weight: 1, other_agvs: 2, other_agv_planners: [self], crossing_probability: 0}
+)";
+
+TEST(TrainConfig, AMixtureKindInheritsTheEnvKeysItDoesNotSet) {
+  auto c = parse_train_config(kMixture, "mix.yaml");
+  ASSERT_TRUE(c.ok()) << c.status().to_string();
+  const std::vector<SceneKind> kinds = c->scene_kinds();
+  ASSERT_EQ(kinds.size(), 2u);
+  EXPECT_DOUBLE_EQ(kinds[0].weight, 3.0);
+  EXPECT_EQ(kinds[0].scenes.obstacles_max, 2);
+  EXPECT_DOUBLE_EQ(kinds[0].scenes.crossing_probability, 0.2);
+  EXPECT_EQ(kinds[0].scenes.other_agvs, 0);
+  EXPECT_EQ(kinds[1].scenes.obstacles_max, 2);
+  EXPECT_DOUBLE_EQ(kinds[1].scenes.crossing_probability, 0.0);
+  EXPECT_EQ(kinds[1].scenes.other_agvs, 2);
+  EXPECT_EQ(kinds[1].scenes.other_agv_planners, std::vector<std::string>{"self"});
+}
+
+TEST(TrainConfig, WithoutAMixtureEverySceneComesFromTheEnvKeys) {
+  auto c = parse_train_config("env:\n  other_agvs: 1\n", "plain.yaml");
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c->scene_kinds().size(), 1u);
+  EXPECT_EQ(c->scene_kinds()[0].scenes.other_agvs, 1);
+}
+
+TEST(TrainConfig, ABadMixtureEntryIsRefusedByName) {
+  auto typo = parse_train_config("env:\n  mixture:\n    - {weight: 1, other_agv: 2}\n", "typo.yaml");
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.status().message().find("env.mixture[0].other_agv': unknown key"), std::string::npos) << typo.status().message();
+  auto weight = parse_train_config("env:\n  mixture:\n    - {weight: 0}\n", "w.yaml");
+  ASSERT_FALSE(weight.ok());
+  EXPECT_NE(weight.status().message().find("env.mixture[0].weight'"), std::string::npos) << weight.status().message();
+  auto order = parse_train_config("env:\n  mixture:\n    - {obstacles_min: 3, obstacles_max: 1}\n", "o.yaml");
+  ASSERT_FALSE(order.ok());
+  EXPECT_NE(order.status().message().find("env.mixture[0].obstacles_max': is below env.mixture[0].obstacles_min"), std::string::npos)
+      << order.status().message();
+  EXPECT_FALSE(parse_train_config("env:\n  mixture: []\n", "e.yaml").ok());
+  EXPECT_FALSE(parse_train_config("env:\n  mixture: {weight: 1}\n", "m.yaml").ok());
+}
+
+TEST(TrainConfig, EachKindIsDrawnInItsWeightsShare) {
+  const std::vector<SceneKind> kinds{{3.0, {}}, {1.0, {}}};
+  EXPECT_EQ(pick_scene_kind(kinds, 0.0), 0u);
+  EXPECT_EQ(pick_scene_kind(kinds, 0.74), 0u);
+  EXPECT_EQ(pick_scene_kind(kinds, 0.76), 1u);
+  EXPECT_EQ(pick_scene_kind(kinds, 0.999999), 1u);
+  EXPECT_EQ(pick_scene_kind({{1.0, {}}}, 0.5), 0u);
+}
+
+}  // namespace
+}  // namespace agv::learn
