@@ -5,6 +5,7 @@ add_library(agv_runtime
   src/geometry.cpp
   src/tentacles.cpp
   src/zones.cpp
+  src/segment_grid.cpp
   src/global_path.cpp
   src/state_spec.cpp
   src/state_builder.cpp

@@ -7,6 +7,7 @@ add_executable(agv_runtime_tests
   runtime/tentacles_test.cpp
   runtime/zones_test.cpp
   runtime/global_path_test.cpp
+  runtime/segment_grid_test.cpp
   runtime/state_test.cpp
   runtime/action_test.cpp
 )

@@ -80,33 +80,56 @@ Result<GlobalPath> GlobalPath::create(std::span<const Vec2> points, double aisle
     const auto wall = simplify_polyline(offset_polyline(distinct, side * aisle_width), tolerance);
     for (std::size_t i = 1; i < wall.size(); ++i) path.edges_.push_back({wall[i - 1], wall[i]});
   }
+  std::vector<Segment> centreline;
+  for (std::size_t i = 1; i < path.points_.size(); ++i) centreline.push_back({path.points_[i - 1], path.points_[i]});
+  path.centreline_grid_ = SegmentGrid(centreline, kGridCell);
+  path.edge_grid_ = SegmentGrid(path.edges_, kGridCell);
   return path;
 }
 
-PathProjection GlobalPath::project(Vec2 p) const {
-  PathProjection best;
-  double best_d2 = std::numeric_limits<double>::infinity();
+// The foot of `p` on centreline segment i, and its squared distance.
+GlobalPath::Foot GlobalPath::foot_on(std::size_t i, Vec2 p) const {
   const std::size_t last = points_.size() - 2;
-  for (std::size_t i = 0; i <= last; ++i) {
-    const Vec2 a = points_[i], d = points_[i + 1] - a;
-    const double len = s_[i + 1] - s_[i];
-    double t = dot(p - a, d) / (len * len);
-    // Past either end the path continues straight along its end tangent.
-    const double lo = i == 0 ? -std::numeric_limits<double>::infinity() : 0.0;
-    const double hi = i == last ? std::numeric_limits<double>::infinity() : 1.0;
-    t = std::clamp(t, lo, hi);
-    const Vec2 foot = a + t * d;
-    const double d2 = norm2(p - foot);
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best.point = foot;
-      best.tangent = (1.0 / len) * d;
-      best.s = s_[i] + t * len;
-      best.lateral = cross(best.tangent, p - foot);
-    }
-  }
-  return best;
+  const Vec2 a = points_[i], d = points_[i + 1] - a;
+  const double len = s_[i + 1] - s_[i];
+  double t = dot(p - a, d) / (len * len);
+  // Past either end the path continues straight along its end tangent.
+  const double lo = i == 0 ? -std::numeric_limits<double>::infinity() : 0.0;
+  const double hi = i == last ? std::numeric_limits<double>::infinity() : 1.0;
+  t = std::clamp(t, lo, hi);
+  Foot f;
+  f.projection.point = a + t * d;
+  f.projection.tangent = (1.0 / len) * d;
+  f.projection.s = s_[i] + t * len;
+  f.projection.lateral = cross(f.projection.tangent, p - f.projection.point);
+  f.d2 = norm2(p - f.projection.point);
+  return f;
 }
+
+PathProjection GlobalPath::project(Vec2 p) const {
+  // The nearest segment, ties to the lowest index. The two end segments
+  // always count (they extend to infinity); the rest come from the grid,
+  // ring by ring, until no unvisited cell can hold a nearer one, so the
+  // cost follows the segments near `p`, not the route's length.
+  Foot best;
+  std::size_t best_i = 0;
+  const auto consider = [&](std::size_t i) {
+    const Foot f = foot_on(i, p);
+    if (f.d2 < best.d2 || (f.d2 == best.d2 && i < best_i)) best = f, best_i = i;
+  };
+  consider(0);
+  consider(points_.size() - 2);
+  constexpr int kMaxRings = 8;
+  for (int k = 0; k <= kMaxRings; ++k) {
+    centreline_grid_.for_each_in_ring(p, k, consider);
+    const double bound = k * centreline_grid_.cell();
+    if (best.d2 < bound * bound) return best.projection;
+  }
+  for (std::size_t i = 0; i + 1 < points_.size(); ++i) consider(i);  // far from the path: every segment
+  return best.projection;
+}
+
+void GlobalPath::edges_near(Vec2 p, double radius, std::vector<std::uint32_t>& out) const { edge_grid_.near(p, radius, out); }
 
 std::size_t GlobalPath::segment_at(double s) const {
   const auto it = std::upper_bound(s_.begin(), s_.end(), s);

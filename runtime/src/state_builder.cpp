@@ -16,6 +16,7 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   // Room for the edges near the AGV on any ordinary path, so that a planner
   // built off the control thread (a hot-swapped model) never allocates there.
   near_edges_.reserve(512);
+  edge_ids_.reserve(512);
   const int n = spec_.laser.beams;
   beam_cos_.resize(n);
   beam_sin_.resize(n);
@@ -34,6 +35,7 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
 
 void StateBuilder::prepare(const GlobalPath& path) {
   if (near_edges_.capacity() < path.edges().size()) near_edges_.reserve(path.edges().size());
+  if (edge_ids_.capacity() < path.edges().size()) edge_ids_.reserve(path.edges().size());
 }
 
 void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float> sector_min) {
@@ -98,7 +100,10 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
   // length + width/2 of o.
   const double reach = spec_.zones.warning.length + 0.5 * spec_.zones.warning.width;
   near_edges_.clear();
-  for (const Segment& e : path.edges()) {
+  edge_ids_.clear();
+  path.edges_near(pose.position(), reach, edge_ids_);
+  for (const std::uint32_t i : edge_ids_) {
+    const Segment& e = path.edges()[i];
     if (distance_to_segment(pose.position(), e) > reach) continue;
     near_edges_.push_back({to_body(pose, e.a), to_body(pose, e.b)});
   }

@@ -65,10 +65,21 @@ void BM_EigenBaseline(benchmark::State& state, std::vector<int> sizes) {
   });
 }
 
-// decide() on the paper's straight scenario, from the AGV's start, with the
-// shipped model when it is there and a random actor of the default shape
-// otherwise.
-void BM_Decide(benchmark::State& state) {
+// The scenes decide() is timed in: the paper's straight aisle, its turn, and
+// the straight aisle as the first 10 m of a 2000 m winding route (S-bends of
+// radius 5 m), whose surroundings at the AGV are the straight one's.
+enum class Route { straight, turn, long_route };
+
+sim::Scenario decide_scene(Route route) {
+  auto sc = sim::load_scenario(files::data_path(route == Route::turn ? "scenarios/paper-turn.yaml" : "scenarios/paper-straight.yaml"));
+  if (route == Route::long_route)
+    for (int i = 0; i < 255; ++i) sc->path.push_back(sim::PathArc{5.0, i % 2 == 0 ? 90.0 : -90.0});
+  return *sc;
+}
+
+// decide() 1.5 m into the scene, with the shipped model when it is there and
+// a random actor of the default shape otherwise.
+void BM_Decide(benchmark::State& state, Route route) {
   const PlannerConfig cfg;
   std::shared_ptr<const CompiledModel> model;
   const std::string shipped = files::data_path("models/agv_actor.onnx");
@@ -88,11 +99,13 @@ void BM_Decide(benchmark::State& state) {
     state.SkipWithError(planner.status().to_string().c_str());
     return;
   }
-  auto sc = sim::load_scenario(files::data_path("scenarios/paper-straight.yaml"));
-  auto env = sim::Environment::create(*sc, {});
-  env->step(0.0, 0.5);
+  auto env = sim::Environment::create(decide_scene(route), {});
+  if (!env.ok()) {
+    state.SkipWithError(env.status().to_string().c_str());
+    return;
+  }
   std::vector<float> scan(cfg.spec.laser.beams);
-  for (int i = 0; i < 30; ++i) env->step(0.0, 0.5);  // 1.5 m in: the first obstacle is in view
+  for (int i = 0; i < 31; ++i) env->step(0.0, 0.5);  // 1.5 m in: the first obstacle is in view
   env->scan(scan);
   planner->prepare(env->path());
   Decision d;
@@ -103,6 +116,7 @@ void BM_Decide(benchmark::State& state) {
   state.counters["shield_intervened"] = d.shield_intervened;
   state.counters["state_us"] = d.timings.state_us;
   state.counters["forward_us"] = d.timings.forward_us;
+  state.counters["path_segments"] = static_cast<double>(env->path().points().size() - 1);
 }
 
 }  // namespace
@@ -113,7 +127,9 @@ void register_runtime_benchmarks() {
     benchmark::RegisterBenchmark(("forward/" + shape).c_str(), BM_Forward, s);
     benchmark::RegisterBenchmark(("eigen_baseline/" + shape).c_str(), BM_EigenBaseline, s);
   }
-  benchmark::RegisterBenchmark("decide/360", BM_Decide);
+  benchmark::RegisterBenchmark("decide/360", BM_Decide, Route::straight);
+  benchmark::RegisterBenchmark("decide/360/turn", BM_Decide, Route::turn);
+  benchmark::RegisterBenchmark("decide/360/long-route", BM_Decide, Route::long_route);
 }
 
 }  // namespace agv::bench

@@ -56,6 +56,7 @@ class StateBuilder {
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<float> xs_, ys_;
   std::vector<Segment> near_edges_;         // body frame
+  std::vector<std::uint32_t> edge_ids_;     // GlobalPath::edges_near's answer
   PathProjection projection_;
   // History for S_motion and the closing speeds (fixed size: no allocation).
   std::vector<float> previous_, range_, closing_;
