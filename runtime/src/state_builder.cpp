@@ -26,10 +26,24 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   invalid_.assign(static_cast<std::size_t>(spec_.sectors), 0);
+  reading_.resize(n);
+  beam_sector_.resize(n);
+  const int sectors = spec_.sectors;
+  sector_beams_.assign(static_cast<std::size_t>(sectors), 0);
   for (int i = 0; i < n; ++i) {
     const double a = spec_.laser.mount_yaw + spec_.laser.angle(i);
     beam_cos_[i] = static_cast<float>(std::cos(a));
     beam_sin_[i] = static_cast<float>(std::sin(a));
+    beam_sector_[i] = static_cast<int>(static_cast<long>(i) * sectors / n);
+    ++sector_beams_[beam_sector_[i]];
+  }
+  // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.
+  sector_angle_.resize(static_cast<std::size_t>(sectors));
+  sector_cos_.resize(static_cast<std::size_t>(sectors));
+  for (int k = 0, first = 0; k < sectors; first += sector_beams_[k], ++k) {
+    const int last = first + sector_beams_[k] - 1;
+    sector_angle_[k] = spec_.laser.mount_yaw + spec_.laser.angle((first + std::max(first, last)) / 2);
+    sector_cos_[k] = std::cos(sector_angle_[k]);
   }
 }
 
@@ -45,11 +59,13 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
   // Invalid beams per sector first: isolated ones are dropped, a blind
   // sector's are obstacles at range_min.
   std::fill(invalid_.begin(), invalid_.end(), 0);
-  for (int i = 0; i < beams; ++i) invalid_[static_cast<std::size_t>(i) * sectors / beams] += classify_range(ranges[i], laser) == BeamReading::unknown;
+  for (int i = 0; i < beams; ++i) {
+    reading_[i] = classify_range(ranges[i], laser);
+    invalid_[beam_sector_[i]] += reading_[i] == BeamReading::unknown;
+  }
   blind_sectors_ = 0;
   for (int k = 0; k < sectors; ++k) {
-    const int in_sector = ((k + 1) * beams + sectors - 1) / sectors - (k * beams + sectors - 1) / sectors;
-    const bool blind = invalid_[k] > laser.blind_share * in_sector;
+    const bool blind = invalid_[k] > laser.blind_share * sector_beams_[k];
     invalid_[k] = blind;  // from here on: whether sector k is blind
     blind_sectors_ += blind;
   }
@@ -57,23 +73,17 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
   const float mx = static_cast<float>(laser.mount.x), my = static_cast<float>(laser.mount.y);
   for (int i = 0; i < beams; ++i) {
     float r = ranges[i];
-    switch (classify_range(r, laser)) {
-      case BeamReading::unknown: r = invalid_[static_cast<std::size_t>(i) * sectors / beams] ? static_cast<float>(laser.range_min) : nan; break;
+    switch (reading_[i]) {
+      case BeamReading::unknown: r = invalid_[beam_sector_[i]] ? static_cast<float>(laser.range_min) : nan; break;
       case BeamReading::no_return: r = nan; break;
       case BeamReading::hit: break;
     }
     xs_[i] = mx + r * beam_cos_[i];
     ys_[i] = my + r * beam_sin_[i];
     const float normalized = std::isnan(r) ? 1.0f : r / static_cast<float>(laser.range_max);
-    float& m = sector_min[static_cast<std::size_t>(i) * sectors / beams];
+    float& m = sector_min[beam_sector_[i]];
     m = std::min(m, normalized);
   }
-}
-
-double StateBuilder::sector_angle(int k) const {
-  const int beams = spec_.laser.beams, sectors = spec_.sectors;
-  const int first = (k * beams + sectors - 1) / sectors, last = ((k + 1) * beams + sectors - 1) / sectors - 1;  // beams i with i * sectors / beams == k
-  return spec_.laser.mount_yaw + spec_.laser.angle((first + std::max(first, last)) / 2);
 }
 
 // S_motion (v2) and the closing speeds, from this scan's sector minima and
@@ -88,7 +98,7 @@ void StateBuilder::update_motion(const Observation& obs, std::span<const float> 
     const double rate = usable && seen ? (range_[k] - previous_[k]) / dt : 0.0;  // [m/s], < 0: closer
     if (spec_.version >= 2) state[spec_.motion_offset() + k] = clampf(rate / spec_.rate_scale, -2.0, 2.0);
     // A standing point at bearing a closes at v cos(a) while the AGV drives.
-    closing_[k] = static_cast<float>(std::max(0.0, -rate - obs.speed * std::cos(sector_angle(k))));
+    closing_[k] = static_cast<float>(std::max(0.0, -rate - obs.speed * sector_cos_[k]));
   }
   std::copy(range_.begin(), range_.end(), previous_.begin());
   previous_stamp_ = obs.stamp;
@@ -112,8 +122,12 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
 ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
   ZoneFreeLengths f = free_lengths(curvature, spec_.zones, xs_, ys_);
   for (const Segment& e : near_edges_) {
+    // D_s lies inside D_b (ZoneConfig::validate): an edge that leaves D_b
+    // free leaves D_s free too, and most edges do.
+    const double warning = free_length(curvature, spec_.zones.warning, e);
+    if (warning >= spec_.zones.warning.length) continue;
+    f.warning = std::min(f.warning, warning);
     f.collision = std::min(f.collision, free_length(curvature, spec_.zones.collision, e));
-    f.warning = std::min(f.warning, free_length(curvature, spec_.zones.warning, e));
   }
   return f;
 }

@@ -105,6 +105,11 @@ double segment_straight(const Band& band, const Segment& s) {
 }
 
 double segment_arc(const ArcBand& arc, const Band& band, const Segment& s) {
+  // A segment wholly inside the inner circle or outside the outer one misses
+  // the annulus, and with it the band and its rear cross-section: most wall
+  // pieces of a turn, for most tentacles.
+  const double far2 = std::max(norm2(s.a - arc.center), norm2(s.b - arc.center));
+  if (far2 < arc.inner * arc.inner || distance_to_segment(arc.center, s) > arc.outer) return band.length;
   // The band's rear cross-section (x = 0) touching the segment means contact now.
   const Segment rear{{0.0, arc.radius - arc.outer}, {0.0, arc.radius - arc.inner}};
   if (clip_segment_to_box(s.a, s.b, Box{0.0, 0.0, rear.a.y, rear.b.y})) return 0.0;

@@ -222,3 +222,48 @@ TEST(StateBuilderMotion, ADrivingAgvDoesNotSeeAStandingObstacleCloseIn) {
 
 }  // namespace
 }  // namespace agv
+
+namespace agv {
+namespace {
+
+// The free lengths the builder gives equal those of every wall and every
+// return taken one by one, with no pruning: on a turn, from many poses, for
+// tentacles of every curvature (the pruning by the near-wall grid, the
+// annulus bound and the D_s-inside-D_b skip must change nothing).
+TEST(StateBuilderExact, FreeLengthsEqualTheBruteForceOverEveryWallAndReturn) {
+  std::vector<Vec2> pts{{0, 0}, {4, 0}};
+  for (int i = 1; i <= 60; ++i) pts.push_back({4 + 3 * std::sin(i * M_PI / 120), 3 - 3 * std::cos(i * M_PI / 120)});
+  pts.push_back({7, 8});
+  const GlobalPath path = *GlobalPath::create(pts, 2.0);
+  const StateSpec spec;
+  StateBuilder builder(spec);
+  builder.prepare(path);
+  std::vector<float> ranges(spec.laser.beams), state(spec.size());
+  std::uint64_t seed = 12345;
+  auto uniform = [&](double lo, double hi) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  for (int q = 0; q < 200; ++q) {
+    const double s = uniform(0.0, path.length());
+    const Vec2 p = path.point_at(s) + uniform(-0.6, 0.6) * left_normal(path.tangent_at(s));
+    const Pose2 pose{p.x, p.y, std::atan2(path.tangent_at(s).y, path.tangent_at(s).x) + uniform(-0.5, 0.5)};
+    const double share = q % 2 ? 0.02 : 0.0;  // half the poses see walls only
+    for (float& r : ranges) r = uniform(0.0, 1.0) < share ? static_cast<float>(uniform(0.2, 4.0)) : std::numeric_limits<float>::infinity();
+    ASSERT_TRUE(builder.build({ranges, pose, 0.5, &path}, state).ok());
+    for (double curvature : {-2.0, -0.7, -0.1, 0.0, 0.3, 1.1, 2.0}) {
+      ZoneFreeLengths want = free_lengths(curvature, spec.zones, builder.points_x(), builder.points_y());
+      for (const Segment& e : path.edges()) {
+        const Segment b{to_body(pose, e.a), to_body(pose, e.b)};
+        want.collision = std::min(want.collision, free_length(curvature, spec.zones.collision, b));
+        want.warning = std::min(want.warning, free_length(curvature, spec.zones.warning, b));
+      }
+      const ZoneFreeLengths got = builder.free_lengths_for(curvature);
+      ASSERT_DOUBLE_EQ(got.collision, want.collision) << "pose " << q << " curvature " << curvature;
+      ASSERT_DOUBLE_EQ(got.warning, want.warning) << "pose " << q << " curvature " << curvature;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace agv

@@ -41,7 +41,7 @@ class StateBuilder {
   std::span<const float> sector_closing() const { return closing_; }
   std::span<const float> sector_range() const { return range_; }  // [m] the last scan's sector minima
   int blind_sectors() const { return blind_sectors_; }  // sectors the last scan could not see (laser_scan.hpp)
-  double sector_angle(int k) const;  // centre of sector k, body frame [rad]
+  double sector_angle(int k) const { return sector_angle_[k]; }  // centre of sector k, body frame [rad]
   // Forgets the previous scan (S_motion and closing speeds start from 0).
   void reset_history() { have_previous_ = false; }
   // Free lengths of D_s and D_b along any curvature against the last scan
@@ -54,6 +54,10 @@ class StateBuilder {
 
   StateSpec spec_;
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
+  std::vector<int> beam_sector_;            // the sector of each beam
+  std::vector<int> sector_beams_;           // beams per sector
+  std::vector<double> sector_angle_, sector_cos_;  // each sector's centre beam direction
+  std::vector<BeamReading> reading_;        // per beam, in the last scan
   std::vector<float> xs_, ys_;
   std::vector<Segment> near_edges_;         // body frame
   std::vector<std::uint32_t> edge_ids_;     // GlobalPath::edges_near's answer
