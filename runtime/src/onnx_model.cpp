@@ -56,12 +56,18 @@ Status add_graph_input(GraphBuilder& g, const onnx::ValueInfoProto& in) {
     return fail(StatusCode::unsupported, where, "has element type " + std::to_string(tt.elem_type()) + " (only float32)");
   if (!tt.has_shape()) return fail(StatusCode::unsupported, where, "has no shape");
   Shape shape;
-  for (const auto& d : tt.shape().dim()) shape.push_back(d.has_dim_value() ? d.dim_value() : g.options().symbolic_dim);
+  std::vector<std::string> names;
+  const LoadOptions& opts = g.options();
+  for (const auto& d : tt.shape().dim()) {
+    names.push_back(d.has_dim_value() ? std::string() : d.dim_param());
+    const auto bound = opts.dims.find(d.dim_param());
+    shape.push_back(d.has_dim_value() ? d.dim_value() : bound != opts.dims.end() ? bound->second : opts.symbolic_dim);
+  }
   AGV_ASSIGN_OR_RETURN(const int id, g.add_value(in.name(), shape, ValueKind::input, where));
   Plan& plan = g.plan();
   plan.values[id].index = static_cast<std::int64_t>(plan.input_ids.size());
   plan.input_ids.push_back(id);
-  plan.inputs.push_back({in.name(), plan.values[id].shape});
+  plan.inputs.push_back({in.name(), plan.values[id].shape, std::move(names)});
   return Status::Ok();
 }
 

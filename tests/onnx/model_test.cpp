@@ -118,6 +118,51 @@ TEST(OnnxModel, TheExportPassesOnnxChecker) {
   EXPECT_EQ(std::system(cmd.c_str()), 0) << "onnx.checker refused the exported model (python3-onnx installed?)";
 }
 
+// A model exported with a named batch dimension (as torch.onnx.export with
+// dynamic_axes writes it) binds the batch at load and runs N states at once,
+// each row as the reference computes it.
+TEST(OnnxModel, ADynamicBatchExportRunsABatchOfNLikeTheReference) {
+  auto m = random_mlp({48, 128, 128, 4}, 11);
+  m.batch_dim = "N";
+  const auto bytes = exporter::mlp_to_onnx(m);
+  ASSERT_TRUE(bytes.ok());
+  LoadOptions opts;
+  opts.dims = {{"N", 32}};
+  auto batched = CompiledModel::load_bytes(as_bytes(*bytes), opts);
+  ASSERT_TRUE(batched.ok()) << batched.status().to_string();
+  EXPECT_EQ((*batched)->inputs().at(0).shape, (std::vector<std::int64_t>{32, 48}));
+  EXPECT_EQ((*batched)->inputs().at(0).dim_params, (std::vector<std::string>{"N", ""}));
+  EXPECT_EQ((*batched)->outputs().at(0).shape, (std::vector<std::int64_t>{32, 4}));
+  auto single = CompiledModel::load_bytes(as_bytes(*bytes));  // unbound: a batch of 1
+  ASSERT_TRUE(single.ok());
+  EXPECT_EQ((*single)->inputs().at(0).shape, (std::vector<std::int64_t>{1, 48}));
+
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> x(32 * 48), y(32 * 4), y1(4);
+  for (float& v : x) v = u(gen);
+  Session batch(*batched), one(*single);
+  ASSERT_TRUE(batch.run(x, y).ok());
+  for (int r = 0; r < 32; ++r) {
+    const Eigen::VectorXf want = reference_forward(m, Eigen::Map<const Eigen::VectorXf>(x.data() + 48 * r, 48));
+    ASSERT_TRUE(one.run(std::span<const float>(x.data() + 48 * r, 48), y1).ok());
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(y[4 * r + k], want[k], 1e-5f) << "row " << r;
+      EXPECT_NEAR(y1[k], want[k], 1e-5f) << "row " << r;
+    }
+  }
+  std::vector<float> short_x(31 * 48);
+  EXPECT_EQ(batch.run(short_x, y).code(), StatusCode::invalid_argument) << "a batch of 32 needs 32 rows";
+  opts.dims = {{"N", 0}};
+  EXPECT_FALSE(CompiledModel::load_bytes(as_bytes(*bytes), opts).ok()) << "a batch of 0 is refused";
+
+  const std::string path = ::testing::TempDir() + "/agv_dynamic_batch.onnx";
+  ASSERT_TRUE(files::write_file_atomic(path, *bytes).ok());
+  const std::string cmd = "/usr/bin/python3 -c \"import onnx; m = onnx.load('" + path +
+                          "'); onnx.checker.check_model(m, full_check=True); assert m.graph.input[0].type.tensor_type.shape.dim[0].dim_param == 'N'\"";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << "onnx.checker refused the dynamic-batch export";
+}
+
 // --- rejections ---------------------------------------------------------------
 
 onnx::ModelProto base_model() {

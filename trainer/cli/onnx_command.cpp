@@ -78,7 +78,8 @@ int run_check(const OnnxArgs& a) {
   }
   auto shape = [](const TensorInfo& t) {
     std::string s;
-    for (std::size_t i = 0; i < t.shape.size(); ++i) s += (i ? "x" : "") + std::to_string(t.shape[i]);
+    for (std::size_t i = 0; i < t.shape.size(); ++i)  // a named dimension by its name: it takes any size at `onnx run`
+      s += (i ? "x" : "") + (i < t.dim_params.size() && !t.dim_params[i].empty() ? t.dim_params[i] : std::to_string(t.shape[i]));
     return s;
   };
   std::printf("%s: valid ONNX model (IR %lld, opset %lld)\n", a.model.c_str(), static_cast<long long>(m.ir_version()),
@@ -96,23 +97,54 @@ int run_check(const OnnxArgs& a) {
   return 0;
 }
 
+// The named dimensions of the model's inputs bound to the sizes the input
+// files have (a batch of 5 in input_0.pb binds "N" to 5), or why they cannot be.
+Result<std::map<std::string, std::int64_t>> bind_named_dims(const CompiledModel& m, const std::vector<Tensor>& inputs,
+                                                            const std::vector<std::string>& files) {
+  std::map<std::string, std::int64_t> dims;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const TensorInfo& info = m.inputs()[i];
+    if (inputs[i].shape.size() != info.dim_params.size()) continue;  // the size check below names it
+    for (std::size_t d = 0; d < info.dim_params.size(); ++d) {
+      const std::string& name = info.dim_params[d];
+      if (name.empty()) continue;
+      const auto [it, fresh] = dims.emplace(name, inputs[i].shape[d]);
+      if (!fresh && it->second != inputs[i].shape[d])
+        return Status{StatusCode::mismatch, files[i] + " gives dimension '" + name + "' the size " + std::to_string(inputs[i].shape[d]) +
+                                                ", an earlier input " + std::to_string(it->second)};
+    }
+  }
+  return dims;
+}
+
 int run_run(const OnnxArgs& a) {
   auto model = CompiledModel::load_file(a.model);
   if (!model.ok()) return fail(model.status());
-  const CompiledModel& m = **model;
-  if (a.inputs.size() != m.inputs().size())
-    return fail({StatusCode::invalid_argument, "the model takes " + std::to_string(m.inputs().size()) + " inputs, got " +
+  if (a.inputs.size() != (*model)->inputs().size())
+    return fail({StatusCode::invalid_argument, "the model takes " + std::to_string((*model)->inputs().size()) + " inputs, got " +
                                                    std::to_string(a.inputs.size()) + " --input files"});
-  if (!a.expects.empty() && a.expects.size() != m.outputs().size())
-    return fail({StatusCode::invalid_argument, "give one --expect per model output (" + std::to_string(m.outputs().size()) + ")"});
+  if (!a.expects.empty() && a.expects.size() != (*model)->outputs().size())
+    return fail({StatusCode::invalid_argument, "give one --expect per model output (" + std::to_string((*model)->outputs().size()) + ")"});
   std::vector<Tensor> inputs;
-  for (std::size_t i = 0; i < a.inputs.size(); ++i) {
-    auto t = read_tensor_file(a.inputs[i]);
+  for (const std::string& file : a.inputs) {
+    auto t = read_tensor_file(file);
     if (!t.ok()) return fail(t.status());
+    inputs.push_back(std::move(t).value());
+  }
+  auto dims = bind_named_dims(**model, inputs, a.inputs);
+  if (!dims.ok()) return fail(dims.status());
+  if (!dims->empty()) {  // compiled again, for the sizes these inputs have
+    LoadOptions opts;
+    opts.dims = *dims;
+    model = CompiledModel::load_file(a.model, opts);
+    if (!model.ok()) return fail(model.status());
+  }
+  const CompiledModel& m = **model;
+  for (std::size_t i = 0; i < a.inputs.size(); ++i) {
+    const Tensor* t = &inputs[i];
     if (static_cast<std::int64_t>(t->data.size()) != m.inputs()[i].size())
       return fail({StatusCode::mismatch, a.inputs[i] + " holds " + std::to_string(t->data.size()) + " floats, input '" +
                                              m.inputs()[i].name + "' needs " + std::to_string(m.inputs()[i].size())});
-    inputs.push_back(std::move(t).value());
   }
   std::vector<std::vector<float>> outputs;
   for (const auto& o : m.outputs()) outputs.emplace_back(static_cast<std::size_t>(o.size()));

@@ -19,11 +19,13 @@ void add_initializer(onnx::GraphProto& g, const std::string& name, const float* 
   t->set_raw_data(std::string(reinterpret_cast<const char*>(data), static_cast<std::size_t>(n) * sizeof(float)));
 }
 
-void set_io(onnx::ValueInfoProto* v, const std::string& name, std::int64_t width) {
+void set_io(onnx::ValueInfoProto* v, const std::string& name, std::int64_t width, const std::string& batch_dim) {
   v->set_name(name);
   auto* tt = v->mutable_type()->mutable_tensor_type();
   tt->set_elem_type(onnx::TensorProto::FLOAT);
-  tt->mutable_shape()->add_dim()->set_dim_value(1);
+  auto* batch = tt->mutable_shape()->add_dim();
+  if (batch_dim.empty()) batch->set_dim_value(1);
+  else batch->set_dim_param(batch_dim);
   tt->mutable_shape()->add_dim()->set_dim_value(width);
 }
 
@@ -105,8 +107,8 @@ Result<std::string> mlp_to_onnx(const MlpModel& m) {
       current = act_out;
     }
   }
-  set_io(g->add_input(), m.input_name, m.layers.front().weight.cols());
-  set_io(g->add_output(), m.output_name, m.layers.back().weight.rows());
+  set_io(g->add_input(), m.input_name, m.layers.front().weight.cols(), m.batch_dim);
+  set_io(g->add_output(), m.output_name, m.layers.back().weight.rows(), m.batch_dim);
   std::string bytes;
   if (!model.SerializeToString(&bytes)) return Status{StatusCode::internal, "could not serialize the model"};
   return bytes;

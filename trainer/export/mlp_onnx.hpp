@@ -23,6 +23,7 @@ struct MlpModel {
   std::string graph_name = "agv_actor";
   std::map<std::string, std::string> metadata;
   int opset = 13;
+  std::string batch_dim;  // empty: a batch of 1; else the batch axis is this named dimension (dynamic batch)
 };
 
 // Serialized ModelProto bytes, or a status when the layers do not chain.

@@ -7,7 +7,7 @@
 // the buffers; run() on caller-owned spans allocates nothing.
 //
 // Supported: IR versions 3..8, default-domain opsets 6..17, float32 tensors of
-// static shape, and the operators Gemm, MatMul (2-D), Add (broadcast), Relu,
+// static shape or with named dimensions bound at load (LoadOptions::dims), and the operators Gemm, MatMul (2-D), Add (broadcast), Relu,
 // LeakyRelu, Tanh, Sigmoid, Clip, Constant, Identity, Flatten, Concat,
 // Transpose. Everything else is refused with a status naming the node.
 #include <cstdint>
@@ -28,7 +28,8 @@ struct Plan;  // the compiled plan (private)
 
 struct TensorInfo {
   std::string name;
-  std::vector<std::int64_t> shape;
+  std::vector<std::int64_t> shape;    // as compiled: named dimensions bound (LoadOptions)
+  std::vector<std::string> dim_params;  // per dimension: its name when symbolic (a batch "N"), else empty
   std::int64_t size() const;
 };
 
@@ -37,7 +38,11 @@ struct LoadOptions {
   std::int64_t max_tensor_elements = 1 << 24;      // per tensor
   std::int64_t max_total_elements = 1 << 26;       // all buffers together
   int max_nodes = 10000;
-  std::int64_t symbolic_dim = 1;                   // value bound to named dims such as a batch "N"
+  // Named (symbolic) input dimensions, what torch.onnx.export(dynamic_axes=...)
+  // writes: each bound to its value in `dims` when listed there, else to
+  // `symbolic_dim`. A model bound to a batch of N runs N states per run().
+  std::map<std::string, std::int64_t> dims;
+  std::int64_t symbolic_dim = 1;
 };
 
 class CompiledModel;
