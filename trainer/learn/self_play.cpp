@@ -1,7 +1,6 @@
 #include "learn/self_play.hpp"
 
 #include "policies/policy_driver.hpp"
-#include "policies/scripted_policies.hpp"
 
 namespace agv::learn {
 namespace {
@@ -36,22 +35,13 @@ class ActorPolicy : public policies::Policy {
 
 Status attach_training_drivers(sim::Environment& env, const sim::Scenario& scenario, const std::shared_ptr<const CurrentActor>& current,
                                const ActionDecodeConfig& action) {
-  const StateSpec spec = sim::state_spec_for(env.config());
-  for (std::size_t i = 0; i < scenario.agvs.size(); ++i) {
-    const sim::AgvSpec& a = scenario.agvs[i];
-    std::unique_ptr<policies::Policy> policy;
-    if (a.planner == "tentacle-rule") {
-      policy = policies::make_tentacle_rule_policy(spec, {.speed = a.speed});
-    } else if (a.planner == "self") {
-      policy = std::make_unique<ActorPolicy>(current, action, spec.size());
-    } else if (a.planner != "blind") {
-      return {StatusCode::invalid_argument, "agvs[" + std::to_string(i) + "]: planner '" + a.planner + "' is not blind | tentacle-rule | self in training"};
-    } else {
-      continue;
-    }
-    env.set_driver(i, std::make_shared<policies::PolicyDriver>(std::move(policy), spec));
-  }
-  return Status::Ok();
+  const int state_size = sim::state_spec_for(env.config()).size();
+  const auto make = [&](std::size_t i, const sim::AgvSpec& a) -> Result<std::unique_ptr<policies::Policy>> {
+    if (a.planner != "self")
+      return Status{StatusCode::invalid_argument, "agvs[" + std::to_string(i) + "]: planner '" + a.planner + "' is not blind | tentacle-rule | self in training"};
+    return std::unique_ptr<policies::Policy>(std::make_unique<ActorPolicy>(current, action, state_size));
+  };
+  return policies::attach_agent_policies(env, scenario, make);
 }
 
 }  // namespace agv::learn
