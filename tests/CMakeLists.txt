@@ -62,6 +62,7 @@ if(AGV_BUILD_TRAINER)
     sim/path_smoother_test.cpp
     sim/kinematics_test.cpp
     sim/laser_scanner_test.cpp
+    sim/scan_resampler_test.cpp
     sim/environment_test.cpp
     sim/random_scenario_test.cpp
   )

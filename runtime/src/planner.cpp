@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "agv/model_contract.hpp"
 #include "agv/model_self_test.hpp"
@@ -11,6 +12,23 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double micros(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
+
+// "sector 3 (-72..-48 deg)" for each sector with more than blind_share of its beams unseen.
+std::vector<std::string> unseen_sector_names(const StateSpec& spec, std::span<const int> unseen) {
+  std::vector<int> count(static_cast<std::size_t>(spec.sectors), 0), total(count.size(), 0);
+  for (int i = 0; i < spec.laser.beams; ++i) ++total[static_cast<std::size_t>(static_cast<long>(i) * spec.sectors / spec.laser.beams)];
+  for (int i : unseen) ++count[static_cast<std::size_t>(static_cast<long>(i) * spec.sectors / spec.laser.beams)];
+  std::vector<std::string> names;
+  const double span = (spec.laser.angle_max - spec.laser.angle_min) / spec.sectors * 180.0 / M_PI;
+  for (int k = 0; k < spec.sectors; ++k) {
+    if (count[k] <= spec.laser.blind_share * total[k]) continue;
+    const double lo = spec.laser.angle_min * 180.0 / M_PI + k * span;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "sector %d (%.0f..%.0f deg)", k, lo, lo + span);
+    names.emplace_back(buf);
+  }
+  return names;
+}
 
 }  // namespace
 
@@ -37,7 +55,33 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
   if (Status s = check_model_contract(*model, chosen.spec, chosen.action); !s.ok()) return ModelError(s, ModelFault::contract_mismatch);
   if (cfg.require_self_test)
     if (auto t = run_model_self_test(model, cfg.self_test); !t.ok()) return t.error();
-  return Planner(std::move(model), chosen);
+  Planner planner(std::move(model), chosen);
+  if (!cfg.scanners.empty()) {
+    auto r = ScanResampler::create(chosen.spec.laser, cfg.scanners, cfg.unseen);
+    if (!r.ok()) return r.status();
+    planner.model_scan_.resize(static_cast<std::size_t>(chosen.spec.laser.beams));
+    planner.unseen_sectors_ = unseen_sector_names(chosen.spec, r->unseen_beams());
+    planner.resampler_ = std::move(r).value();
+  }
+  return planner;
+}
+
+Decision Planner::decide(std::span<const LaserScan> scans, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
+                         double stamp) {
+  if (!resampler_) {
+    Decision d;
+    d.status = {StatusCode::invalid_argument, "decide with LaserScans needs PlannerConfig::scanners"};
+    last_speed_ = 0.0;
+    return d;
+  }
+  if (Status s = resampler_->resample(scans, model_scan_); !s.ok()) {
+    Decision d;
+    d.status = s;
+    last_speed_ = 0.0;
+    return d;
+  }
+  if (stamp < 0.0 && !scans.empty() && scans.front().stamp >= 0.0) stamp = scans.front().stamp;
+  return decide(model_scan_, pose, path, speed, goal_s, stamp);
 }
 
 Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg)

@@ -1,8 +1,17 @@
 #pragma once
-// A planar laser scan as vehicle software receives it (ROS LaserScan-like):
-// `beams` ranges at evenly spaced angles in [angle_min, angle_max] of the
-// scanner frame, which sits at `mount` (body frame) with yaw `mount_yaw`.
+// Planar laser scans. LaserConfig: the scanner a model's features are defined
+// on (its "own" scanner, part of the state spec): `beams` ranges at evenly
+// spaced angles in [angle_min, angle_max] of the scanner frame, which sits at
+// `mount` (body frame) with yaw `mount_yaw`. LaserScan and ScannerInfo: any
+// real scanner, as ROS's sensor_msgs/LaserScan describes it, resampled onto
+// the model's scanner by agv/scan_resampler.hpp.
+//
+// Frames (REP 103): body x forward, y left, angles counter-clockwise from x,
+// metres and radians.
 #include <cmath>
+#include <limits>
+#include <span>
+#include <string>
 
 #include "agv/status.hpp"
 #include "agv/vec2.hpp"
@@ -40,5 +49,28 @@ inline BeamReading classify_range(float r, const LaserConfig& cfg) {
   if (r >= cfg.range_max) return BeamReading::no_return;
   return BeamReading::hit;
 }
+
+// Where a real scanner sits on the body and what it measures: the fixed part
+// of its sensor_msgs/LaserScan messages.
+struct ScannerInfo {
+  std::string name = "scan";       // for messages ("front", "rear")
+  double x = 0.0, y = 0.0, yaw = 0.0;  // mount pose in the body frame [m, m, rad]
+  double angle_min = 0.0;          // first beam, scanner frame [rad]
+  double angle_increment = 0.0;    // between beams [rad], either sign, not 0
+  int beams = 0;
+  double range_min = 0.0, range_max = std::numeric_limits<double>::infinity();  // [m]
+
+  Status validate() const;
+  double angle(int i) const { return angle_min + angle_increment * i; }
+};
+
+// One message of such a scanner (sensor_msgs/LaserScan's variable part).
+// Readings >= range_max or +inf: no return; NaN, -inf, < range_min: invalid.
+struct LaserScan {
+  double angle_min = 0.0, angle_increment = 0.0;  // must match its ScannerInfo
+  std::span<const float> ranges;
+  std::span<const float> intensities;  // optional; not used by the planner
+  double stamp = -1.0;                 // [s], any monotonic clock; < 0: unknown
+};
 
 }  // namespace agv

@@ -7,6 +7,8 @@
 //   auto planner = agv::Planner::create(*model, agv::PlannerConfig{});
 //   agv::Decision d = planner->decide(scan, pose, path);   // every 0.1 s
 #include <memory>
+#include <optional>
+#include <string>
 #include <span>
 #include <vector>
 
@@ -15,6 +17,7 @@
 #include "agv/model_self_test.hpp"
 #include "agv/onnx_model.hpp"
 #include "agv/safety_shield.hpp"
+#include "agv/scan_resampler.hpp"
 #include "agv/state_builder.hpp"
 
 namespace agv {
@@ -27,6 +30,10 @@ struct PlannerConfig {
   double max_off_path = 2.0;       // [m] from the path: beyond it, stop (the path no longer describes where the AGV is)
   bool require_self_test = true;  // refuse models that fail agv/model_self_test.hpp (digest, bounds, golden set)
   SelfTestLimits self_test;
+  // The vehicle's own scanners (agv/scan_resampler.hpp), for decide() with
+  // LaserScans; empty: scans come as the model's own scanner's ranges.
+  std::vector<ScannerInfo> scanners;
+  UnseenRule unseen = UnseenRule::occupied;  // how model beams no scanner sees are read
 };
 
 struct DecisionTimings {
@@ -81,6 +88,15 @@ class Planner {
   Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
                   double stamp = -1.0);
 
+  // From the vehicle's scanners (config().scanners, one scan each, in that
+  // order), resampled onto the model's scanner first; allocation-free.
+  Decision decide(std::span<const LaserScan> scans, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
+                  double stamp = -1.0);
+  // The model's sectors that config().scanners leave blind (more than
+  // blind_share of their beams unseen), by name ("sector 0 (-120..-100 deg)");
+  // read as config().unseen says. Empty without scanners.
+  const std::vector<std::string>& unseen_sectors() const { return unseen_sectors_; }
+
   double last_speed() const { return last_speed_; }
   const StateBuilder& state_builder() const { return builder_; }
   std::span<const float> last_state() const { return state_; }
@@ -92,6 +108,9 @@ class Planner {
   Session session_;
   StateBuilder builder_;
   std::vector<float> state_, output_;
+  std::optional<ScanResampler> resampler_;
+  std::vector<float> model_scan_;  // the resampled scan
+  std::vector<std::string> unseen_sectors_;
   double last_speed_ = 0.0;
 };
 
