@@ -65,6 +65,9 @@ agv_folder(agv_sim sim
   PRIVATE agv_config agv_files yaml-cpp ${CHOLMOD_LIBRARY})
 target_include_directories(agv_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
+# Recorded laser scans (CARMEN logs, LaserScan CSV) for `agv replay`.
+agv_folder(agv_logs logs SOURCES logs/scan_log.cpp PUBLIC agv_runtime PRIVATE agv_files)
+
 # Scripted baselines (tentacle rule, APF) behind the simulator's policy interface.
 agv_folder(agv_policies policies
   SOURCES policies/scripted_policies.cpp policies/apf_policy.cpp policies/policy_driver.cpp
@@ -127,13 +130,14 @@ add_executable(agv
   cli/eval_command.cpp
   cli/dds_commands.cpp
   cli/fleet_command.cpp
+  cli/replay_command.cpp
   cli/worker_command.cpp
   cli/figures_command.cpp
 )
 file(MAKE_DIRECTORY ${AGV_INCLUDE_ROOTS}/cli)
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/cli ${AGV_INCLUDE_ROOTS}/cli/cli SYMBOLIC)
 target_include_directories(agv PRIVATE ${AGV_INCLUDE_ROOTS}/cli)
-target_link_libraries(agv PRIVATE agv_service agv_bench agv_alloc_counter agv_net agv_eval agv_viz agv_export agv_sim agv_runtime_dds agv_runtime
+target_link_libraries(agv PRIVATE agv_logs agv_service agv_bench agv_alloc_counter agv_net agv_eval agv_viz agv_export agv_sim agv_runtime_dds agv_runtime
                                   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(agv PRIVATE agv_config agv_files)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)

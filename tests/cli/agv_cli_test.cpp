@@ -11,6 +11,7 @@
 #include <fstream>
 #include <set>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "run_agv.hpp"
@@ -280,11 +281,107 @@ TEST(AgvSim, AMovingSceneBecomesAVideo) {
 }
 
 TEST(AgvHelp, EverySubcommandHasHelp) {
-  for (const char* sub : {"sim", "bench", "onnx", "onnx check", "onnx run", "onnx stamp", "train", "eval", "keygen", "push", "vehicle",
+  for (const char* sub : {"sim", "replay", "bench", "onnx", "onnx check", "onnx run", "onnx stamp", "train", "eval", "keygen", "push", "vehicle",
                           "fleet", "worker", "figures"}) {
     const CommandResult r = agv(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--"), std::string::npos) << sub;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// A CARMEN log the test draws: a 2 m corridor along x (walls at y = +-1) with
+// a box ahead on the right, seen by a 180-beam, 1-degree SICK from the robot.
+std::string drawn_carmen_log(int scans, bool broken) {
+  std::string log = "# message formats defined: PARAM SYNC ODOM FLASER\nPARAM robot_frontlaser_offset 0.0 nohost 0\n";
+  for (int k = 0; k < scans; ++k) {
+    log += "ODOM 0 0 0 0 0 0 0.0 host 0.0\nFLASER 180";
+    for (int i = 0; i < 180; ++i) {
+      const double a = (-90.0 + i) * M_PI / 180.0, c = std::cos(a), s = std::sin(a);
+      double r = 81.9;  // no return
+      if (std::abs(s) > 1e-9) r = std::min(r, 1.0 / std::abs(s));          // the walls
+      if (c > 0 && s < 0 && std::abs(2.5 / c * s + 0.5) < 0.3) r = std::min(r, 2.5 / c);  // the box face at x = 2.5
+      log += broken && k == 2 && i == 7 ? std::string(" 1.5x") : " " + std::to_string(r);  // a corrupt reading
+    }
+    log += " 0 0 0 " + std::to_string(0.05 * k) + " 0 0 " + std::to_string(0.1 * k) + " host " + std::to_string(0.1 * k) + "\n";
+  }
+  return log;
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = std::string(AGV_TEST_TMP) + "/" + name + "_" + std::to_string(getpid());
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(AgvReplay, ACarmenLogGivesOneJsonLinePerScanAndASummary) {
+  const std::string log = write_file("drawn.clf", drawn_carmen_log(12, false));
+  const CommandResult r = agv("replay --scans " + log + " --json --unseen free");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(r.out);
+  for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l));
+  ASSERT_EQ(lines.size(), 13u);
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_EQ(lines[i]["i"], i);
+    for (const char* key : {"curvature", "speed", "reason", "shield"}) EXPECT_TRUE(lines[i].contains(key)) << key;
+  }
+  const auto& sum = lines.back()["summary"];
+  EXPECT_EQ(sum["scans"], 12);
+  EXPECT_EQ(sum["errors"], 0);
+  EXPECT_EQ(sum["unsafe"], 0);
+  EXPECT_GT(sum["decide_p99_us"].get<double>(), 0.0);
+  // A 180-degree scanner leaves the model's outer sectors unseen; read as occupied by default they stop it.
+  EXPECT_EQ(sum["unseen_sectors"].size(), 4u);
+  const CommandResult strict = agv("replay --scans " + log);
+  EXPECT_EQ(strict.exit_code, 0) << strict.err;
+  EXPECT_NE(strict.out.find("policy_stop"), std::string::npos) << strict.out;
+}
+
+TEST(AgvReplay, ACsvOfLaserScanFieldsReplaysToo) {
+  std::string csv = "stamp,angle_min,angle_increment,range_min,range_max";
+  for (int i = 0; i < 541; ++i) csv += ",r" + std::to_string(i);
+  csv += "\n";
+  for (int k = 0; k < 3; ++k) {
+    csv += std::to_string(0.1 * k) + ",-2.35619449,0.00872664626,0.05,30";
+    for (int i = 0; i < 541; ++i) csv += i == 100 ? ",nan" : i == 101 ? ",inf" : ",3.5";
+    csv += "\n";
+  }
+  const CommandResult r = agv("replay --scans " + write_file("scans.csv", csv) + " --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto sum = nlohmann::json::parse(r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1))["summary"];
+  EXPECT_EQ(sum["scans"], 3);
+  EXPECT_EQ(sum["errors"], 0);
+  EXPECT_TRUE(sum["unseen_sectors"].empty()) << "270 degrees cover the model's 240";
+}
+
+TEST(AgvReplay, ABrokenLogIsOneLineNamingFileAndLine) {
+  const std::string log = write_file("broken.clf", drawn_carmen_log(4, true));
+  const CommandResult r = agv("replay --scans " + log);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(log + ":"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("FLASER"), std::string::npos) << r.err;
+  const CommandResult odd = agv("replay --scans " + write_file("odd.clf", "FLASER 7 1 2 3 4 5 6 7 0 0 0 0 0 0 1.0 h 1.0\n"));
+  EXPECT_EQ(odd.exit_code, 2);
+  EXPECT_NE(odd.err.find("180, 360 and 361"), std::string::npos) << odd.err;
+  EXPECT_EQ(agv("replay --scans " + write_file("empty.clf", "# nothing\n")).exit_code, 2);
+}
+
+// The real logs of ../shared/data/real/scans (Intel Research Lab, Freiburg
+// 079): every scan decided, none in error, no moving decision unsafe.
+TEST(AgvReplay, RealCarmenLogsFromSharedDataReplayWithoutErrorsOrUnsafeMoves) {
+  const std::string dir = std::string(AGV_TEST_SRC) + "/../../shared/data/real/scans/";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir << ": the real logs are not part of the repository";
+  for (const char* f : {"intel_corrected.clf", "fr079_corrected.clf"}) {
+    const CommandResult r = agv("replay --scans " + dir + f + " --unseen free --json");
+    EXPECT_EQ(r.exit_code, 0) << f << ": " << r.err;
+    const auto sum = nlohmann::json::parse(r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1))["summary"];
+    EXPECT_EQ(sum["errors"], 0) << f;
+    EXPECT_EQ(sum["unsafe"], 0) << f;
+    EXPECT_GT(sum["reasons"].value("driving", 0), sum["scans"].get<int>() / 2) << f << ": it drives through most of the corridors";
   }
 }
 

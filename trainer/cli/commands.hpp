@@ -20,5 +20,6 @@ Runner add_vehicle_command(CLI::App& app);
 Runner add_fleet_command(CLI::App& app);
 Runner add_worker_command(CLI::App& app);
 Runner add_figures_command(CLI::App& app);
+Runner add_replay_command(CLI::App& app);
 
 }  // namespace agv::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
     runners[app.get_subcommands({}).at(before)] = std::move(r);
   };
   add(agv::cli::add_sim_command);
+  add(agv::cli::add_replay_command);
   add(agv::cli::add_bench_command);
   add(agv::cli::add_onnx_command);
   add(agv::cli::add_train_command);
