@@ -31,6 +31,12 @@ if(AGV_BUILD_TRAINER)
   target_compile_definitions(agv_dds_tests PRIVATE AGV_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto")
   gtest_discover_tests(agv_dds_tests PROPERTIES TIMEOUT 60)
 
+  add_executable(agv_ros2_tests dds/ros2_drive_test.cpp)
+  target_link_libraries(agv_ros2_tests PRIVATE agv_ros2 agv_sim GTest::gtest_main)
+  target_compile_definitions(agv_ros2_tests PRIVATE AGV_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto" AGV_BIN="$<TARGET_FILE:agv>")
+  add_dependencies(agv_ros2_tests agv)
+  gtest_discover_tests(agv_ros2_tests PROPERTIES TIMEOUT 90)
+
   add_test(NAME dds.trainer_hot_pushes_to_a_running_vehicle
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/hot_push_test.sh $<TARGET_FILE:agv> ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE:make_test_actor>)

@@ -68,6 +68,10 @@ target_include_directories(agv_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
 # Recorded laser scans (CARMEN logs, LaserScan CSV) for `agv replay`.
 agv_folder(agv_logs logs SOURCES logs/scan_log.cpp PUBLIC agv_runtime PRIVATE agv_files)
 
+# ROS 2 messages over plain DDS (proto/ros2.idl) and the vehicle node on them.
+idlc_generate(TARGET agv_ros2_idl FILES ${PROJECT_SOURCE_DIR}/proto/ros2.idl)
+agv_folder(agv_ros2 ros2 SOURCES ros2/ros2_topics.cpp ros2/ros2_vehicle.cpp PUBLIC agv_runtime agv_runtime_dds agv_ros2_idl PRIVATE agv_sim)
+
 # Scripted baselines (tentacle rule, APF) behind the simulator's policy interface.
 agv_folder(agv_policies policies
   SOURCES policies/scripted_policies.cpp policies/apf_policy.cpp policies/policy_driver.cpp
@@ -131,13 +135,14 @@ add_executable(agv
   cli/dds_commands.cpp
   cli/fleet_command.cpp
   cli/replay_command.cpp
+  cli/drive_command.cpp
   cli/worker_command.cpp
   cli/figures_command.cpp
 )
 file(MAKE_DIRECTORY ${AGV_INCLUDE_ROOTS}/cli)
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/cli ${AGV_INCLUDE_ROOTS}/cli/cli SYMBOLIC)
 target_include_directories(agv PRIVATE ${AGV_INCLUDE_ROOTS}/cli)
-target_link_libraries(agv PRIVATE agv_logs agv_service agv_bench agv_alloc_counter agv_net agv_eval agv_viz agv_export agv_sim agv_runtime_dds agv_runtime
+target_link_libraries(agv PRIVATE agv_logs agv_ros2 agv_service agv_bench agv_alloc_counter agv_net agv_eval agv_viz agv_export agv_sim agv_runtime_dds agv_runtime
                                   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(agv PRIVATE agv_config agv_files)
 target_compile_options(agv PRIVATE $<$<CONFIG:Release>:-O3>)

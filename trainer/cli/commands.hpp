@@ -21,5 +21,6 @@ Runner add_fleet_command(CLI::App& app);
 Runner add_worker_command(CLI::App& app);
 Runner add_figures_command(CLI::App& app);
 Runner add_replay_command(CLI::App& app);
+Runner add_drive_command(CLI::App& app);
 
 }  // namespace agv::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   };
   add(agv::cli::add_sim_command);
   add(agv::cli::add_replay_command);
+  add(agv::cli::add_drive_command);
   add(agv::cli::add_bench_command);
   add(agv::cli::add_onnx_command);
   add(agv::cli::add_train_command);
