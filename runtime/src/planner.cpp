@@ -50,8 +50,8 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
   AGV_RETURN_IF_ERROR(cfg.action.validate());
   PlannerConfig chosen = cfg;
   const auto declared = model->metadata().find(metadata_keys::state_spec_hash);
-  for (int v = 1; declared != model->metadata().end() && v <= StateSpec::kLatestVersion; ++v)
-    if (declared->second == hash_to_hex(cfg.spec.with_version(v).hash())) chosen.spec = cfg.spec.with_version(v);
+  if (declared != model->metadata().end())
+    if (auto spec = cfg.spec.version_with_hash(declared->second)) chosen.spec = *spec;
   if (Status s = check_model_contract(*model, chosen.spec, chosen.action); !s.ok()) return ModelError(s, ModelFault::contract_mismatch);
   if (cfg.require_self_test)
     if (auto t = run_model_self_test(model, cfg.self_test); !t.ok()) return t.error();

@@ -77,4 +77,10 @@ std::string hash_to_hex(std::uint64_t h) {
   return buf;
 }
 
+std::optional<StateSpec> StateSpec::version_with_hash(const std::string& hash_hex) const {
+  for (int v = 1; v <= kLatestVersion; ++v)
+    if (hash_hex == hash_to_hex(with_version(v).hash())) return with_version(v);
+  return std::nullopt;
+}
+
 }  // namespace agv

@@ -82,16 +82,9 @@ void ExperienceSubscriber::loop() {
   }
 }
 
-namespace {
-
-template <std::size_t N>
-std::string text(const char (&field)[N]) { return std::string(field, strnlen(field, N)); }  // the wire may lack the terminator
-
-}  // namespace
-
 void ExperienceSubscriber::handle(const agv_msg_ExperienceBatch& b) {
-  BatchView v{text(b.worker_id), b.sequence_number, b.model_version, b.state_size, b.action_size, b.count,
-              {b.data._buffer, b.data._length}, text(b.key_id), {}};
+  BatchView v{dds::wire_text(b.worker_id), b.sequence_number, b.model_version, b.state_size, b.action_size, b.count,
+              {b.data._buffer, b.data._length}, dds::wire_text(b.key_id), {}};
   std::memcpy(v.signature.data(), b.signature, v.signature.size());
   Admission a;
   std::string dropped_why;

@@ -14,9 +14,6 @@ void copy_string(char* dst, std::size_t cap, const std::string& s) {
   dst[n] = '\0';
 }
 
-// Fixed-size string fields from the wire may lack their terminator.
-std::string read_string(const char* src, std::size_t cap) { return std::string(src, strnlen(src, cap)); }
-
 }  // namespace
 
 PolicySubscriber::PolicySubscriber(const SubscriberConfig& cfg, ModelRollout& rollout, std::function<void(const PolicyEvent&)> on_event)
@@ -68,11 +65,11 @@ void PolicySubscriber::loop() {
 void PolicySubscriber::handle(const agv_msg_PolicyUpdate& m) {
   const auto t0 = std::chrono::steady_clock::now();
   PolicyMessage msg;
-  msg.header.model_id = read_string(m.model_id, sizeof m.model_id);
+  msg.header.model_id = wire_text(m.model_id);
   msg.header.version = m.version;
-  msg.header.state_spec_hash = read_string(m.state_spec_hash, sizeof m.state_spec_hash);
+  msg.header.state_spec_hash = wire_text(m.state_spec_hash);
   std::memcpy(msg.header.digest.data(), m.sha256, 32);
-  msg.header.key_id = read_string(m.key_id, sizeof m.key_id);
+  msg.header.key_id = wire_text(m.key_id);
   std::memcpy(msg.signature.data(), m.signature, 64);
   msg.onnx = {m.onnx._buffer, m.onnx._length};
   // Versions at or below the highest one offered are downgrades, so a model

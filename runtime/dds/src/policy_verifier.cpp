@@ -52,9 +52,7 @@ VerifyResult verify_policy(const PolicyMessage& msg, std::uint64_t current_versi
   if (h.version <= current_version)
     return Rejection{RejectReason::downgrade, "version " + std::to_string(h.version) + " is not above " + std::to_string(current_version)};
   // Any state version of this vehicle's sensor and zones (the Planner builds the model's own).
-  bool known_spec = false;
-  for (int v = 1; v <= StateSpec::kLatestVersion; ++v) known_spec = known_spec || h.state_spec_hash == hash_to_hex(cfg.planner.spec.with_version(v).hash());
-  if (!known_spec)
+  if (!cfg.planner.spec.version_with_hash(h.state_spec_hash))
     return Rejection{RejectReason::spec_mismatch, "state spec " + h.state_spec_hash + " differs from this vehicle's " +
                                                       hash_to_hex(cfg.planner.spec.hash()) + " (and its other versions)"};
   LoadOptions opts;

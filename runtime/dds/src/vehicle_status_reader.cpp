@@ -1,17 +1,8 @@
 #include "agv/dds/vehicle_status_reader.hpp"
 
-#include <cstring>
-
 #include "agv/dds/topics.hpp"
 
 namespace agv::dds {
-namespace {
-
-template <std::size_t N>
-std::string text(const char (&field)[N]) { return std::string(field, strnlen(field, N)); }  // the wire may lack the terminator
-
-}  // namespace
-
 Result<VehicleStatusReader> VehicleStatusReader::open(dds_domainid_t domain) {
   VehicleStatusReader r;
   AGV_ASSIGN_OR_RETURN(r.participant_, make_participant(domain));
@@ -21,8 +12,8 @@ Result<VehicleStatusReader> VehicleStatusReader::open(dds_domainid_t domain) {
 
 const std::map<std::string, VehicleStatus>& VehicleStatusReader::poll() {
   take_each<agv_msg_VehicleStatus>(reader_.entity, [this](const agv_msg_VehicleStatus& s) {
-    VehicleStatus v{text(s.vehicle_id), s.model_version, s.shadow_version, s.accepted, s.rejected, s.promoted, s.refused, s.rolled_back,
-                    text(s.last_event), s.last_event_version, text(s.last_rejection_reason), text(s.last_rejection_detail)};
+    VehicleStatus v{wire_text(s.vehicle_id), s.model_version, s.shadow_version, s.accepted, s.rejected, s.promoted, s.refused, s.rolled_back,
+                    wire_text(s.last_event), s.last_event_version, wire_text(s.last_rejection_reason), wire_text(s.last_rejection_detail)};
     latest_[v.vehicle_id] = std::move(v);
   });
   return latest_;

@@ -23,6 +23,7 @@
 // p_target is the path point `lookahead` ahead of the AGV's projection
 // (capped at the local goal), p'_target `next_gap` beyond it.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "agv/laser_scan.hpp"
@@ -56,6 +57,9 @@ struct StateSpec {
     s.version = v;
     return s;
   }
+  // The version of this spec whose hash_to_hex(hash()) is `hash_hex`, if any:
+  // a model declares its spec by hash, a vehicle knows its sensor and zones.
+  std::optional<StateSpec> version_with_hash(const std::string& hash_hex) const;
   // Canonical one-line description; the hash is taken over it.
   std::string describe() const;
   std::uint64_t hash() const;
