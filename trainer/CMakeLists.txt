@@ -136,6 +136,7 @@ add_executable(agv
   cli/fleet_command.cpp
   cli/replay_command.cpp
   cli/drive_command.cpp
+  cli/policy_events.cpp
   cli/worker_command.cpp
   cli/figures_command.cpp
 )

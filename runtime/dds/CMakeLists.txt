@@ -15,6 +15,7 @@ add_library(agv_runtime_dds
   src/policy_subscriber.cpp
   src/policy_publisher.cpp
   src/vehicle_status_reader.cpp
+  src/hot_swap_vehicle.cpp
 )
 add_library(agv::runtime_dds ALIAS agv_runtime_dds)
 target_include_directories(agv_runtime_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

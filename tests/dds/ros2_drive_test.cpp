@@ -2,7 +2,8 @@
 // robot, speaking only the ROS 2 types (proto/ros2.idl) on rt/ topics: it
 // publishes LaserScan (from the simulator's laser), Odometry and a Path, and
 // drives the simulated AGV with the Twists it receives. The robot must pass
-// the obstacle and, when its scans stop, be told to stop within 0.3 s.
+// the obstacle and, when its scans stop, be told to stop within 0.3 s; a
+// signed model pushed over agv/policy while it drives is taken.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <fcntl.h>
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <string>
 #include <thread>
@@ -24,18 +26,34 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The `agv drive` process, ended (SIGTERM) when this goes out of scope.
-struct Node {
+// An `agv` process (stdout to `out`), ended with SIGTERM by stop() or when
+// this goes out of scope.
+struct Process {
   pid_t pid = -1;
-  Node(int domain, double seconds) {
-    const std::string d = std::to_string(domain), s = std::to_string(seconds);
+  Process(std::vector<std::string> args, const std::string& out) {
     pid = fork();
     if (pid == 0) {
-      const int devnull = ::open("/dev/null", O_WRONLY);
-      dup2(devnull, 1);
-      execl(AGV_BIN, AGV_BIN, "drive", "--ros2", "--domain", d.c_str(), "--seconds", s.c_str(), static_cast<char*>(nullptr));
+      const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      std::vector<char*> argv{const_cast<char*>(AGV_BIN)};
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(AGV_BIN, argv.data());
       _exit(127);
     }
+  }
+  // Waits for it to end by itself, at most `seconds`.
+  int wait(double seconds) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    int status = 0;
+    while (pid > 0 && Clock::now() < deadline) {
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        pid = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return stop();
   }
   int stop() {
     if (pid <= 0) return -1;
@@ -45,7 +63,7 @@ struct Node {
     pid = -1;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
-  ~Node() { stop(); }
+  ~Process() { stop(); }
 };
 
 builtin_interfaces_msg_dds__Time_ stamp_of(double t) { return {static_cast<std::int32_t>(t), static_cast<std::uint32_t>((t - std::floor(t)) * 1e9)}; }
@@ -121,7 +139,15 @@ TEST(Ros2Drive, ARobotSpeakingOnlyRos2TypesPassesTheObstacleAndStopsWhenItsScans
   auto env = sim::Environment::create(*sc, {});
   ASSERT_TRUE(env.ok());
   Robot robot = Robot::open(domain);
-  Node node(domain, 60.0);
+  // The node trusts a key; a model signed with it is pushed while it drives.
+  const std::string dir = ::testing::TempDir() + "/ros2_drive_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(Process({"keygen", "--out", dir + "/k"}, "/dev/null").wait(30), 0);
+  ASSERT_EQ(Process({"onnx", "stamp", AGV_PROTO_DIR "/../models/agv_actor.onnx", "--out", dir + "/v100.onnx", "--version", "100", "--force"},
+                    "/dev/null").wait(120), 0);
+  const std::string d = std::to_string(domain);
+  Process node({"drive", "--ros2", "--domain", d, "--seconds", "60", "--trust", dir + "/k.pub", "--json"}, dir + "/drive.jsonl");
+  Process push({"push", dir + "/v100.onnx", "--key", dir + "/k.key", "--domain", d, "--wait", "14", "--min-vehicles", "1"}, "/dev/null");
 
   const auto start = Clock::now();
   auto t = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -143,8 +169,8 @@ TEST(Ros2Drive, ARobotSpeakingOnlyRos2TypesPassesTheObstacleAndStopsWhenItsScans
   EXPECT_NE(env->outcome(), sim::Outcome::collision) << "it drove into the obstacle";
   EXPECT_GE(env->pose().x, 5.0) << "it did not pass the obstacle at x = 3 within 40 s";
 
-  // Scans stop; odometry goes on. A zero Twist must come within 0.3 s (plus
-  // this loop's own 50 ms).
+  // Scans stop; odometry goes on. A zero Twist must come within 0.3 s (0.2 s
+  // of silence, plus this loop's 50 ms polling and the node's 10 ms).
   const double last_scan = t();
   double zero_at = -1.0;
   while (t() < last_scan + 2.0 && zero_at < 0.0) {
@@ -153,7 +179,9 @@ TEST(Ros2Drive, ARobotSpeakingOnlyRos2TypesPassesTheObstacleAndStopsWhenItsScans
     if (auto tw = robot.take_twist(); tw && tw->linear.x == 0.0 && tw->angular.z == 0.0) zero_at = t();
   }
   ASSERT_GE(zero_at, 0.0) << "no zero Twist after the scans stopped";
-  EXPECT_LE(zero_at - last_scan, 0.35);
+  EXPECT_EQ(push.wait(20), 0) << "the node did not take the signed model pushed while it drove";
+  EXPECT_LE(zero_at - last_scan, 0.30);
+  RecordProperty("stop_after_stale_s", std::to_string(zero_at - last_scan));
   EXPECT_EQ(node.stop(), 0);
 }
 

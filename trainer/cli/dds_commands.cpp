@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "agv/dds/hot_swap_vehicle.hpp"
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/dds/policy_subscriber.hpp"
 #include "agv/dds/topics.hpp"
@@ -25,6 +26,7 @@
 #include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
 #include "cli/errors.hpp"
+#include "cli/policy_events.hpp"
 #include "files/data_dir.hpp"
 #include "cli/scenario_arg.hpp"
 #include "eval/evaluation.hpp"
@@ -184,38 +186,20 @@ int run_vehicle(const VehicleArgs& a) {
   pc.shield.enabled = a.shield;
   auto model = CompiledModel::load_file(a.model);
   if (!model.ok()) return fail("vehicle", model.status());
-  auto planner = Planner::create(*model, pc);
-  if (!planner.ok()) return fail("vehicle", planner.status());
   auto initial_version = model_version_of(**model);
   if (!initial_version.ok()) return fail("vehicle", Status{initial_version.status().code(), a.model + ": " + initial_version.status().message()});
-  dds::ModelSlot slot(std::make_unique<dds::SlotEntry>(dds::SlotEntry{*initial_version, *model, std::move(planner).value(), 0}));
-  dds::RolloutConfig rc;
-  rc.shadow.decisions = a.shadow_decisions;
-  rc.probation.decisions = a.probation_decisions;
-  dds::ModelRollout rollout(slot, *model, *initial_version, pc, rc);
-
   dds::SubscriberConfig sc;
   sc.domain = a.domain;
   sc.vehicle_id = a.vehicle_id;
-  sc.verifier.planner = pc;
-  for (const std::string& path : a.trust) {
-    auto key = dds::Ed25519Key::load_public_pem(path);
-    if (!key.ok()) return fail("vehicle", key.status());
-    sc.verifier.trusted.push_back(std::make_shared<dds::Ed25519Key>(std::move(key).value()));
-  }
+  auto trusted = dds::load_public_keys(a.trust);
+  if (!trusted.ok()) return fail("vehicle", trusted.status());
+  sc.verifier.trusted.assign(trusted->begin(), trusted->end());
   Printer out{{}, a.json};
-  auto sub = dds::PolicySubscriber::start(sc, rollout, [&](const dds::PolicyEvent& e) {
-    nlohmann::json j = {{"event", dds::to_string(e.kind)}, {"version", e.version}, {"active_version", e.active_version},
-                        {"model_id", e.model_id}};
-    if (e.kind == dds::ModelEventKind::rejected) j["reason"] = dds::to_string(e.reason), j["verify_ms"] = e.verify_ms;
-    if (!e.detail.empty()) j["detail"] = e.detail;
-    if (e.kind == dds::ModelEventKind::promoted || e.kind == dds::ModelEventKind::refused)
-      j["shadow"] = {{"decisions", e.shadow.decisions}, {"stops", e.shadow.candidate_stops}, {"active_stops", e.shadow.active_stops},
-                     {"vetoes", e.shadow.candidate_vetoes}, {"active_vetoes", e.shadow.active_vetoes},
-                     {"off_path", e.shadow.candidate_off_path}, {"active_off_path", e.shadow.active_off_path}, {"bad_outputs", e.shadow.bad_outputs}};
-    out.event(j);
-  });
-  if (!sub.ok()) return fail("vehicle", sub.status());
+  auto vehicle = dds::HotSwapVehicle::start(*model, pc, sc, {.shadow = {.decisions = a.shadow_decisions}, .probation = {.decisions = a.probation_decisions}},
+                                            [&](const dds::PolicyEvent& e) { out.event(policy_event_json(e)); });
+  if (!vehicle.ok()) return fail("vehicle", vehicle.status());
+  dds::ModelSlot& slot = (*vehicle)->slot();
+  dds::ModelRollout& rollout = (*vehicle)->rollout();
   out.event({{"event", "started"}, {"vehicle_id", a.vehicle_id}, {"model_version", *initial_version}, {"domain", a.domain},
              {"trusted_keys", a.trust.size()}});
 
@@ -259,8 +243,8 @@ int run_vehicle(const VehicleArgs& a) {
     ++episode;
     if (!a.realtime && a.scenario != "random") std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  out.event({{"event", "stopped"}, {"model_version", slot.model_version()}, {"accepted", (*sub)->accepted()},
-             {"rejected", (*sub)->rejected()}, {"promoted", rollout.promoted()}, {"refused", rollout.refused()},
+  out.event({{"event", "stopped"}, {"model_version", slot.model_version()}, {"accepted", (*vehicle)->subscriber().accepted()},
+             {"rejected", (*vehicle)->subscriber().rejected()}, {"promoted", rollout.promoted()}, {"refused", rollout.refused()},
              {"rolled_back", rollout.rolled_back()}, {"episodes", episode}});
   return 0;
 }

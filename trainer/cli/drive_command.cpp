@@ -10,6 +10,7 @@
 #include "cli/arg_checks.hpp"
 #include "cli/commands.hpp"
 #include "cli/errors.hpp"
+#include "cli/policy_events.hpp"
 #include "files/data_dir.hpp"
 #include "ros2/ros2_vehicle.hpp"
 #include "sim/environment.hpp"
@@ -21,6 +22,7 @@ struct DriveArgs {
   bool ros2 = false, json = false;
   std::string model = files::data_path("models/agv_actor.onnx");
   std::vector<double> mount;
+  std::vector<std::string> trust;
   ros2::VehicleConfig cfg;
 };
 
@@ -31,6 +33,9 @@ int run_drive(DriveArgs a) {
   if (!a.ros2) return fail("drive", "give --ros2: the only transport so far is ROS 2 topics over DDS");
   auto model = CompiledModel::load_file(a.model);
   if (!model.ok()) return fail("drive", model.status());
+  auto trusted = dds::load_public_keys(a.trust);
+  if (!trusted.ok()) return fail("drive", trusted.status());
+  a.cfg.trusted = *trusted;
   if (!a.mount.empty()) a.cfg.scan_mount = std::array<double, 3>{a.mount[0], a.mount[1], a.mount[2]};
   PlannerConfig pc;
   pc.spec = sim::state_spec_for(sim::EnvConfig{});
@@ -51,6 +56,9 @@ int run_drive(DriveArgs a) {
           std::fflush(stdout);
         }
         last_reason = c.reason;
+      },
+      [&](const dds::PolicyEvent& e) {
+        std::cout << policy_event_json(e).dump() << std::endl;
       },
       [] { return g_drive_stop.load(); });
   if (!s.ok()) return fail("drive", s);
@@ -77,6 +85,9 @@ Runner add_drive_command(CLI::App& app) {
       ->check(CLI::Range(-100.0, 100.0));
   sub->add_option("--aisle-width", a->cfg.aisle_width, "Aisle width around the received path [m]")->check(CLI::Range(0.5, 50.0));
   sub->add_option("--seconds", a->cfg.seconds, "Run this long")->check(finite_positive());
+  sub->add_option("--trust", a->trust, "Public key(s) whose signed models it takes over agv/policy (agv keygen); none: it keeps its model")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--vehicle-id", a->cfg.vehicle_id, "Its name in agv fleet and in model events");
   sub->add_flag("--json", a->json, "One JSON line per published command (t, linear_x, angular_z, stale, reason)");
   return [a] { return run_drive(*a); };
 }

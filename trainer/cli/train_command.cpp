@@ -88,11 +88,9 @@ int run_train(const TrainArgs& a) {
   if (a.remote && a.worker_keys.empty() && !a.workers_over_dds_security)
     return fail("train", {StatusCode::invalid_argument, "--remote-workers needs --worker-key KEY.pub (each worker signs with agv worker --key), "
                                                         "or --workers-over-dds-security when DDS Security authenticates them"});
-  for (const std::string& path : a.worker_keys) {
-    auto k = dds::Ed25519Key::load_public_pem(path);
-    if (!k.ok()) return fail("train", k.status());
-    opts.worker_keys.push_back(std::make_shared<dds::Ed25519Key>(std::move(k).value()));
-  }
+  auto worker_keys = dds::load_public_keys(a.worker_keys);
+  if (!worker_keys.ok()) return fail("train", worker_keys.status());
+  opts.worker_keys = *worker_keys;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   // Hot-push: every export is signed and published on agv/policy.

@@ -67,11 +67,9 @@ int run_worker(const WorkerArgs& a) {
   sc.domain = a.domain;
   sc.vehicle_id = id;
   sc.verifier.planner = pc;
-  for (const std::string& path : a.trust) {
-    auto key = dds::Ed25519Key::load_public_pem(path);
-    if (!key.ok()) return fail(key.status());
-    sc.verifier.trusted.push_back(std::make_shared<dds::Ed25519Key>(std::move(key).value()));
-  }
+  auto trusted = dds::load_public_keys(a.trust);
+  if (!trusted.ok()) return fail(trusted.status());
+  sc.verifier.trusted.assign(trusted->begin(), trusted->end());
   auto sub = dds::PolicySubscriber::start(sc, rollout, [&](const dds::PolicyEvent& e) {
     const bool rejected = e.kind == dds::ModelEventKind::rejected;
     std::fprintf(stderr, "[%s] %s version %llu%s%s\n", id.c_str(), dds::to_string(e.kind), static_cast<unsigned long long>(e.version),

@@ -66,7 +66,8 @@ Result<GlobalPath> to_global_path(const std::vector<Vec2>& plan, double aisle_wi
 }  // namespace
 
 Status run_vehicle(std::shared_ptr<const CompiledModel> model, const VehicleConfig& cfg, const PlannerConfig& planner_cfg,
-                   const std::function<void(const Command&)>& on_command, const std::function<bool()>& stop) {
+                   const std::function<void(const Command&)>& on_command, const std::function<void(const dds::PolicyEvent&)>& on_event,
+                   const std::function<bool()>& stop) {
   AGV_ASSIGN_OR_RETURN(dds::Entity participant, dds::make_participant(static_cast<dds_domainid_t>(cfg.domain)));
   AGV_ASSIGN_OR_RETURN(dds::Endpoint scans, open(participant, &sensor_msgs_msg_dds__LaserScan__desc, cfg.scan_topic, Profile::sensor_data, dds::Role::reader));
   AGV_ASSIGN_OR_RETURN(dds::Endpoint odom, open(participant, &nav_msgs_msg_dds__Odometry__desc, cfg.odom_topic, Profile::default_, dds::Role::reader));
@@ -75,25 +76,29 @@ Status run_vehicle(std::shared_ptr<const CompiledModel> model, const VehicleConf
 
   const Clock::time_point start = Clock::now();
   Inputs in;
-  std::optional<Planner> planner;
+  std::unique_ptr<dds::HotSwapVehicle> vehicle;  // its planners, from the first scan on
   std::optional<GlobalPath> path;
   auto publish = [&](double linear, double angular, bool stale, std::string reason) {
     const geometry_msgs_msg_dds__Twist_ t{{linear, 0.0, 0.0}, {0.0, 0.0, angular}};
     (void)dds_write(cmd.entity.get(), &t);
     on_command({since(start), linear, angular, stale, std::move(reason)});
   };
-  auto next = Clock::now();
+  // Inputs are taken every 10 ms, so their arrival times are known to 10 ms
+  // and stale input stops the robot at once; commands go out every period.
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.period));
+  const auto poll = std::chrono::milliseconds(10);
+  auto next_command = Clock::now() + period;
+  bool stopped_stale = false;
   while (since(start) < cfg.seconds && !stop()) {
-    next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.period));
-    std::this_thread::sleep_until(next);
+    std::this_thread::sleep_until(std::min(next_command, Clock::now() + poll));
     take_scans(scans, in);
     take_odometry(odom, in);
     take_plan(plan, in);
-    if (!planner) {  // the scanner's geometry comes with its first message
+    if (!vehicle) {  // the scanner's geometry comes with its first message
       if (!in.scan_at) {
         if (since(start) > cfg.first_scan_wait)
           return {StatusCode::io_error, "no LaserScan on " + dds_topic(cfg.scan_topic) + " within " + std::to_string(cfg.first_scan_wait) + " s"};
-        publish(0.0, 0.0, true, "no scan yet");
+        if (Clock::now() >= next_command) next_command += period, publish(0.0, 0.0, true, "no scan yet");
         continue;
       }
       PlannerConfig pc = planner_cfg;
@@ -105,24 +110,35 @@ Status run_vehicle(std::shared_ptr<const CompiledModel> model, const VehicleConf
       s.angle_min = in.angle_min, s.angle_increment = in.angle_increment, s.beams = static_cast<int>(in.ranges.size());
       s.range_min = in.range_min, s.range_max = in.range_max;
       pc.scanners = {s};
-      auto p = Planner::create(model, pc);
-      if (!p.ok()) return p.error();
-      planner.emplace(std::move(p).value());
+      dds::SubscriberConfig sc;
+      sc.domain = static_cast<dds_domainid_t>(cfg.domain);
+      sc.vehicle_id = cfg.vehicle_id;
+      sc.verifier.trusted.assign(cfg.trusted.begin(), cfg.trusted.end());
+      auto v = dds::HotSwapVehicle::start(model, pc, sc, cfg.rollout, on_event);
+      if (!v.ok()) return v.status();
+      vehicle = std::move(v).value();
     }
     if (in.new_plan) {
       in.new_plan = false;
       auto g = to_global_path(in.plan, cfg.aisle_width);
-      if (g.ok()) path.emplace(std::move(g).value()), planner->prepare(*path);
+      if (g.ok()) path.emplace(std::move(g).value());
       else path.reset();  // a plan it cannot follow: stop until a good one comes
     }
     const bool scan_fresh = in.scan_at && std::chrono::duration<double>(Clock::now() - *in.scan_at).count() <= cfg.stale_after;
     const bool odom_fresh = in.odom_at && std::chrono::duration<double>(Clock::now() - *in.odom_at).count() <= cfg.stale_after;
-    if (!scan_fresh || !odom_fresh || !path) {
+    const bool fresh = scan_fresh && odom_fresh && path;
+    const bool now_stale = !fresh && !stopped_stale;  // stop at once, not at the next period
+    stopped_stale = !fresh;
+    if (!now_stale && Clock::now() < next_command) continue;
+    next_command = Clock::now() + period;
+    if (!fresh) {
       publish(0.0, 0.0, true, !scan_fresh ? "scan stale" : !odom_fresh ? "odometry stale" : "no usable path");
       continue;
     }
     const LaserScan msg{in.angle_min, in.angle_increment, in.ranges, {}, in.scan_stamp};
-    const Decision d = planner->decide(std::span<const LaserScan>(&msg, 1), in.pose, *path, in.speed, -1.0, -1.0);
+    dds::SlotEntry* e = vehicle->slot().acquire();  // one model for the whole decision
+    const Decision d = e->planner.decide(std::span<const LaserScan>(&msg, 1), in.pose, *path, in.speed, -1.0, -1.0);
+    vehicle->rollout().observe(d, e->planner.last_state(), false);  // a real robot's contacts are its bumper's to report
     publish(d.speed, d.speed * d.curvature, false, d.status.ok() ? to_string(d.reason) : "bad_input: " + d.status.message());
   }
   publish(0.0, 0.0, true, "stopped");

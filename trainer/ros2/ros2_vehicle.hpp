@@ -4,7 +4,8 @@
 // and nav_msgs/Path (densified and smoothed as scenario paths are), and
 // publishes geometry_msgs/Twist at 10 Hz: linear.x = speed, angular.z =
 // speed x curvature. When scans or odometry go stale (no message for
-// `stale_after`) or there is no path yet, it publishes a zero Twist.
+// `stale_after`) or there is no path yet, it publishes a zero Twist. It takes
+// signed hot-pushed models as `agv vehicle` does (dds/hot_swap_vehicle.hpp).
 //
 // Frames: the path and the odometry pose in one fixed frame (odom or map,
 // whatever the robot publishes both in); the scanner's mount in the body
@@ -15,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "agv/dds/hot_swap_vehicle.hpp"
 #include "agv/onnx_model.hpp"
 #include "agv/planner.hpp"
 
@@ -26,9 +28,14 @@ struct VehicleConfig {
   std::optional<std::array<double, 3>> scan_mount;  // x, y, yaw; default the model's own scanner's
   double aisle_width = 2.0;   // [m] around the received path
   double period = 0.1;        // [s] between commands
-  double stale_after = 0.2;   // [s] without a scan or odometry: stop (a zero Twist follows within period)
+  double stale_after = 0.2;   // [s] without a scan or odometry: a zero Twist at once (inputs are polled every 10 ms)
   double seconds = 60.0;      // run this long
   double first_scan_wait = 10.0;  // [s]: the scanner's geometry comes from its first message
+  // Signed hot-pushed models on agv/policy (same domain), as `agv vehicle`
+  // takes them: verified against these keys, tried in shadow, on probation.
+  std::vector<std::shared_ptr<dds::Ed25519Key>> trusted;
+  std::string vehicle_id = "ros2-vehicle";
+  dds::RolloutConfig rollout;
 };
 
 // What each period published, and why.
@@ -40,9 +47,11 @@ struct Command {
 };
 
 // Runs the node until `cfg.seconds` pass or `stop()` returns true.
-// `on_command` sees every published command. Errors: the model or the
-// participant could not be set up, or no scan came within first_scan_wait.
+// `on_command` sees every published command, `on_event` every model event.
+// Errors: the model or the participant could not be set up, or no scan came
+// within first_scan_wait.
 Status run_vehicle(std::shared_ptr<const CompiledModel> model, const VehicleConfig& cfg, const PlannerConfig& planner,
-                   const std::function<void(const Command&)>& on_command, const std::function<bool()>& stop);
+                   const std::function<void(const Command&)>& on_command, const std::function<void(const dds::PolicyEvent&)>& on_event,
+                   const std::function<bool()>& stop);
 
 }  // namespace agv::ros2

@@ -134,4 +134,14 @@ bool Ed25519Key::verify(std::span<const std::uint8_t> message, const Signature& 
   return ok;
 }
 
+Result<std::vector<std::shared_ptr<Ed25519Key>>> load_public_keys(const std::vector<std::string>& paths) {
+  std::vector<std::shared_ptr<Ed25519Key>> keys;
+  for (const std::string& path : paths) {
+    auto k = Ed25519Key::load_public_pem(path);
+    if (!k.ok()) return k.status();
+    keys.push_back(std::make_shared<Ed25519Key>(std::move(k).value()));
+  }
+  return keys;
+}
+
 }  // namespace agv::dds

@@ -8,6 +8,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "agv/status.hpp"
 
@@ -48,6 +49,9 @@ class Ed25519Key {
   explicit Ed25519Key(void* pkey) : pkey_(pkey) {}
   void* pkey_ = nullptr;  // EVP_PKEY*, owned
 };
+
+// Public keys (agv keygen's KEY.pub), each a trusted signer.
+Result<std::vector<std::shared_ptr<Ed25519Key>>> load_public_keys(const std::vector<std::string>& paths);
 
 inline std::span<const std::uint8_t> as_bytes(const std::string& s) {
   return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
