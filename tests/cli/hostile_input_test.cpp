@@ -216,7 +216,7 @@ TEST(HostilePush, VersionsAreBoundedAndNothingDeliveredIsNotSuccess) {
 
 TEST(HostileCli, NamesAreEscapedAndCutAndSubcommandsListed) {
   const CommandResult unknown = agv_exec({"frobnicate"});
-  expect_refused(unknown, 2, "unknown subcommand 'frobnicate' (known: sim, bench, onnx, train", "unknown subcommand");
+  expect_refused(unknown, 2, "unknown subcommand 'frobnicate' (known: sim, bench, onnx, train, eval, keygen, push, vehicle, fleet, worker, figures, replay, drive)", "unknown subcommand");
   const CommandResult esc = agv_exec({"sim", "--scenario", "evil\x1b[2Jname"});
   expect_refused(esc, 2, "evil\\x1b[2Jname", "escape characters");
   const CommandResult longname = agv_exec({"sim", "--scenario", std::string(100000, 'a')});

@@ -17,8 +17,6 @@ int main(int argc, char** argv) {
     runners[app.get_subcommands({}).at(before)] = std::move(r);
   };
   add(agv::cli::add_sim_command);
-  add(agv::cli::add_replay_command);
-  add(agv::cli::add_drive_command);
   add(agv::cli::add_bench_command);
   add(agv::cli::add_onnx_command);
   add(agv::cli::add_train_command);
@@ -29,6 +27,8 @@ int main(int argc, char** argv) {
   add(agv::cli::add_fleet_command);
   add(agv::cli::add_worker_command);
   add(agv::cli::add_figures_command);
+  add(agv::cli::add_replay_command);
+  add(agv::cli::add_drive_command);
   // An unknown subcommand says so, with the list (CLI11 would only say that
   // one is required).
   if (argc > 1 && argv[1][0] != '-') {
