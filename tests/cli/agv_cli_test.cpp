@@ -146,6 +146,14 @@ TEST(AgvBench, RuntimeJsonHasTheNamedCounters) {
   EXPECT_TRUE(names.count("eigen_baseline/48-64-64-4"));
 }
 
+TEST(AgvBench, TheRuntimeSuiteKeepsItsStableNames) {
+  const CommandResult r = agv("bench runtime --benchmark-args=--benchmark_list_tests=true");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"forward/48-64-64-4", "forward/48-128-128-4", "forward/64-256-256-4", "eigen_baseline/48-128-128-4",
+                           "forward/batch32/48-128-128-4", "decide/360", "decide/360/turn", "decide/360/long-route"})
+    EXPECT_NE(r.out.find(std::string(name) + "\n"), std::string::npos) << name << " is gone from:\n" << r.out;
+}
+
 TEST(AgvTrain, SigtermCheckpointsExportsAndExitsCleanly) {
   const std::string out = std::string(AGV_TEST_TMP) + "/train_sigterm";
   std::filesystem::remove_all(out);

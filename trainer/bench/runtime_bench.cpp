@@ -32,21 +32,27 @@ std::vector<exporter::DenseLayer> random_layers(const std::vector<int>& sizes, s
   return layers;
 }
 
-std::shared_ptr<const CompiledModel> compile(const std::string& bytes) {
-  auto m = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+std::shared_ptr<const CompiledModel> compile(const std::string& bytes, const LoadOptions& opts = {}) {
+  auto m = CompiledModel::load_bytes({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, opts);
   if (!m.ok()) throw std::runtime_error(m.status().to_string());
   return *m;
 }
 
-void BM_Forward(benchmark::State& state, std::vector<int> sizes) {
+// One run of `batch` states (a model exported with a named batch dimension,
+// bound at load): p50_us is per run; per_state_us divides it by the batch.
+void BM_Forward(benchmark::State& state, std::vector<int> sizes, int batch) {
   exporter::MlpModel m;
   m.layers = random_layers(sizes, 1);
-  Session session(compile(*exporter::mlp_to_onnx(m)));
-  std::vector<float> x(sizes.front(), 0.25f), y(sizes.back());
+  m.batch_dim = batch > 1 ? "N" : "";
+  LoadOptions opts;
+  opts.dims = {{"N", batch}};
+  Session session(compile(*exporter::mlp_to_onnx(m), opts));
+  std::vector<float> x(static_cast<std::size_t>(batch * sizes.front()), 0.25f), y(static_cast<std::size_t>(batch * sizes.back()));
   measure_latency(state, [&] {
     (void)session.run(x, y);
     benchmark::DoNotOptimize(y.data());
   });
+  state.counters["per_state_us"] = state.counters["p50_us"] / batch;
 }
 
 // The baseline: what one would write by hand with Eigen for the same MLP.
@@ -124,9 +130,10 @@ void BM_Decide(benchmark::State& state, Route route) {
 void register_runtime_benchmarks() {
   for (const std::vector<int>& s : {std::vector<int>{48, 64, 64, 4}, {48, 128, 128, 4}, {64, 256, 256, 4}}) {
     const std::string shape = std::to_string(s[0]) + "-" + std::to_string(s[1]) + "-" + std::to_string(s[2]) + "-" + std::to_string(s[3]);
-    benchmark::RegisterBenchmark(("forward/" + shape).c_str(), BM_Forward, s);
+    benchmark::RegisterBenchmark(("forward/" + shape).c_str(), BM_Forward, s, 1);
     benchmark::RegisterBenchmark(("eigen_baseline/" + shape).c_str(), BM_EigenBaseline, s);
   }
+  benchmark::RegisterBenchmark("forward/batch32/48-128-128-4", BM_Forward, std::vector<int>{48, 128, 128, 4}, 32);
   benchmark::RegisterBenchmark("decide/360", BM_Decide, Route::straight);
   benchmark::RegisterBenchmark("decide/360/turn", BM_Decide, Route::turn);
   benchmark::RegisterBenchmark("decide/360/long-route", BM_Decide, Route::long_route);
