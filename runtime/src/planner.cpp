@@ -68,15 +68,11 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
 
 Decision Planner::decide(std::span<const LaserScan> scans, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
                          double stamp) {
-  if (!resampler_) {
+  Status s = resampler_ ? resampler_->resample(scans, model_scan_)
+                        : Status{StatusCode::invalid_argument, "decide with LaserScans needs PlannerConfig::scanners"};
+  if (!s.ok()) {  // bad input: a stop, with the reason
     Decision d;
-    d.status = {StatusCode::invalid_argument, "decide with LaserScans needs PlannerConfig::scanners"};
-    last_speed_ = 0.0;
-    return d;
-  }
-  if (Status s = resampler_->resample(scans, model_scan_); !s.ok()) {
-    Decision d;
-    d.status = s;
+    d.status = std::move(s);
     last_speed_ = 0.0;
     return d;
   }

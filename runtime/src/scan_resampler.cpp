@@ -41,6 +41,7 @@ Result<ScanResampler> ScanResampler::create(const LaserConfig& model_laser, std:
   for (const ScannerInfo& s : scanners) AGV_RETURN_IF_ERROR(s.validate());
   ScanResampler r;
   r.model_ = model_laser;
+  r.step_ = model_laser.beams > 1 ? (model_laser.angle_max - model_laser.angle_min) / (model_laser.beams - 1) : 1.0;
   r.rule_ = unseen;
   for (const ScannerInfo& s : scanners) {
     std::vector<float> c(static_cast<std::size_t>(s.beams)), sn(c.size());
@@ -67,7 +68,7 @@ Result<ScanResampler> ScanResampler::create(const LaserConfig& model_laser, std:
 
 void ScanResampler::cover(double lo, double hi, float range, std::span<float> out) const {
   const int n = model_.beams;
-  const double step = n > 1 ? (model_.angle_max - model_.angle_min) / (n - 1) : 1.0;
+  const double step = step_;
   if (hi < model_.angle_min - 0.5 * step || lo > model_.angle_max + 0.5 * step) return;
   const int first = std::clamp(static_cast<int>(std::lround((lo - model_.angle_min) / step)), 0, n - 1);
   const int last = std::clamp(static_cast<int>(std::lround((hi - model_.angle_min) / step)), 0, n - 1);

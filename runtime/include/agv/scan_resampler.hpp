@@ -41,6 +41,7 @@ class ScanResampler {
   void cover(double lo, double hi, float range, std::span<float> out) const;
 
   LaserConfig model_;
+  double step_ = 1.0;  // between the model's beams [rad]
   std::vector<ScannerInfo> scanners_;
   std::vector<std::vector<float>> cos_, sin_;  // per scanner, per beam: direction in the body frame
   std::vector<int> unseen_;
