@@ -57,11 +57,18 @@ endforeach()
 # Strict YAML configuration reading (known keys, no duplicates, bounds).
 agv_folder(agv_config config SOURCES config/yaml_section.cpp PUBLIC yaml-cpp)
 
+# Maps of real workshops (Nav2 map_server format, read with OpenCV): walls,
+# clearance, and the A* route planner on them.
+agv_folder(agv_maps maps
+  SOURCES maps/occupancy_map.cpp maps/map_world.cpp maps/grid_planner.cpp
+  PUBLIC agv_runtime
+  PRIVATE agv_config agv_files yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
+
 # The workshop simulator.
 agv_folder(agv_sim sim
   SOURCES sim/scenario.cpp sim/obstacle_motion.cpp sim/agent_driver.cpp sim/path_smoother.cpp sim/footprint.cpp sim/laser_scanner.cpp sim/environment.cpp
-          sim/random_scenario.cpp
-  PUBLIC agv_runtime
+          sim/random_scenario.cpp sim/map_route.cpp
+  PUBLIC agv_runtime agv_maps
   PRIVATE agv_config agv_files yaml-cpp ${CHOLMOD_LIBRARY})
 target_include_directories(agv_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
 

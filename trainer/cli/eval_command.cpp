@@ -23,7 +23,7 @@ namespace {
 
 struct EvalArgs {
   std::string model = files::data_path("models/agv_actor.onnx");
-  std::string scenario, suite, planner = "drl", csv, png;
+  std::string scenario, suite, map, planner = "drl", csv, png;
   int episodes = -1;
   std::uint64_t seed = 1;
   bool json = false, shield = false, straight = false, markdown = false;
@@ -84,8 +84,14 @@ int run_eval(const EvalArgs& a) {
   // Scenarios: --suite, else --scenario (a file, a shipped name, or random).
   std::string suite = a.suite;
   std::vector<sim::Scenario> scenarios;
-  const int count = a.episodes > 0 ? a.episodes : (a.suite.empty() ? 200 : 500);
-  if (suite.empty() && (a.scenario.empty() || a.scenario == "random")) {
+  const int count = a.episodes > 0 ? a.episodes : (a.suite.empty() && a.map.empty() ? 200 : 500);
+  if (!a.map.empty()) {
+    if (!a.suite.empty() || !a.scenario.empty()) return fail({StatusCode::invalid_argument, "--map goes without --suite and --scenario"});
+    auto s = eval::map_suite(a.map, count, a.seed);
+    if (!s.ok()) return fail(s.status());
+    scenarios = std::move(s).value();
+    suite = "map " + a.map;
+  } else if (suite.empty() && (a.scenario.empty() || a.scenario == "random")) {
     sim::RandomScenarioConfig rc;
     if (a.straight) rc.curve_probability = 0.0;
     scenarios = eval::evaluation_scenarios(rc, count, a.seed);
@@ -177,6 +183,7 @@ Runner add_eval_command(CLI::App& app) {
       ->check(CLI::IsMember({"drl", "drl+shield", "tentacle-rule", "apf", "all"}));
   sub->add_option("--suite", args->suite, "paper-straight | paper-turn | random-static | random-dynamic | crossing | narrow-passage | density-N | FILE");
   sub->add_option("--scenario", args->scenario, "Scenario file, shipped name, or 'random' (when no --suite)");
+  sub->add_option("--map", args->map, "Nav2 map_server YAML: random start/goal pairs on it, with obstacles and people (500 unless --episodes)");
   sub->add_option("--episodes", args->episodes, "Scenarios of a random suite (default 500; 200 for --scenario random)")
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--seed", args->seed, "Seed set of the random suites (never used in training; 0 is the trainer's validation set)")->check(seed_check());

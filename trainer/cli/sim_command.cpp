@@ -11,13 +11,15 @@
 #include "eval/agent_drivers.hpp"
 #include "cli/scenario_arg.hpp"
 #include "policies/scripted_policies.hpp"
+#include "sim/map_route.hpp"
 #include "viz/scene_png.hpp"
 
 namespace agv::cli {
 namespace {
 
 struct SimArgs {
-  std::string scenario;
+  std::string scenario, map;
+  std::vector<double> from, to;  // X,Y on --map
   std::string policy = "tentacle-rule";
   std::string png, video;
   std::uint64_t seed = 1;
@@ -27,8 +29,21 @@ struct SimArgs {
 
 int fail(const Status& s) { return cli::fail("sim", s); }
 
+// --scenario, or --map with --from and --to (the route planned on the map).
+Result<sim::Scenario> sim_scenario(const SimArgs& a) {
+  if (a.map.empty()) {
+    if (a.scenario.empty()) return Status{StatusCode::invalid_argument, "give --scenario, or --map with --from and --to"};
+    return resolve_scenario(a.scenario, a.seed);
+  }
+  if (!a.scenario.empty()) return Status{StatusCode::invalid_argument, "--map goes without --scenario"};
+  if (a.from.empty() || a.to.empty()) return Status{StatusCode::invalid_argument, "--map needs --from X,Y and --to X,Y"};
+  auto world = maps::MapWorld::load(a.map);
+  if (!world.ok()) return world.status();
+  return sim::map_route_scenario(*world, {a.from[0], a.from[1]}, {a.to[0], a.to[1]});
+}
+
 int run_sim(const SimArgs& a) {
-  auto scenario = resolve_scenario(a.scenario, a.seed);
+  auto scenario = sim_scenario(a);
   if (!scenario.ok()) return fail(scenario.status());
   const sim::EnvConfig cfg;
   auto env = sim::Environment::create(*scenario, cfg);
@@ -76,7 +91,13 @@ int run_sim(const SimArgs& a) {
 Runner add_sim_command(CLI::App& app) {
   auto args = std::make_shared<SimArgs>();
   CLI::App* sub = app.add_subcommand("sim", "Run one simulated episode with a scripted policy");
-  sub->add_option("--scenario", args->scenario, "Scenario YAML file, shipped scenario name, or 'random'")->required();
+  sub->add_option("--scenario", args->scenario, "Scenario YAML file, shipped scenario name, or 'random'");
+  sub->add_option("--map", args->map, "Nav2 map_server YAML: drive the route planned on it --from --to (A*, then smoothed)");
+  for (auto [name, out] : {std::pair{"--from", &args->from}, std::pair{"--to", &args->to}})
+    sub->add_option(name, *out, std::string("With --map: the route's ") + (name[2] == 'f' ? "start" : "goal") + " X,Y in the map frame [m]")
+        ->delimiter(',')
+        ->expected(2)
+        ->check(CLI::Range(-1e6, 1e6));
   sub->add_option("--policy", args->policy, "straight | tentacle-rule")
       ->check(CLI::IsMember({"straight", "tentacle-rule"}));
   sub->add_option("--png", args->png, "Write a picture of the episode to this PNG file (with every mover's track)");

@@ -45,6 +45,7 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
   const double s0 = initial.path().project(initial.pose().position()).s;
   m.path_ratio = m.path_length / std::max(1e-6, initial.goal_s() - s0);
   if (rec.outcome == sim::Outcome::success) m.time_s = dt * rec.steps;
+  if (rec.contact && rec.contact->kind == sim::Contact::Kind::wall) m.static_collision = true;  // a map's wall
   if (rec.contact && rec.contact->kind == sim::Contact::Kind::obstacle) {
     const auto i = static_cast<std::size_t>(rec.contact->index);
     m.static_collision = i < obstacles.size() && !obstacles[i].motion.moves();

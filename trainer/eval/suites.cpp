@@ -30,6 +30,18 @@ sim::Scenario narrow(std::uint64_t seed) {
 
 }  // namespace
 
+Result<std::vector<sim::Scenario>> map_suite(const std::string& map_yaml, int count, std::uint64_t seed) {
+  auto world = maps::MapWorld::load(map_yaml);
+  if (!world.ok()) return world.status();
+  std::vector<sim::Scenario> out;
+  for (int i = 0; i < count; ++i) {
+    auto sc = sim::random_map_scenario(*world, {}, (std::uint64_t{1} << 40) + seed * 100003ULL + static_cast<std::uint64_t>(i));
+    if (!sc.ok()) return sc.status();
+    out.push_back(std::move(sc).value());
+  }
+  return out;
+}
+
 std::vector<std::string> suite_names() {
   return {"paper-straight", "paper-turn", "random-static", "random-dynamic", "random-dynamic-blind", "multi-agv", "crossing", "narrow-passage"};
 }

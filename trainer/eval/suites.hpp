@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/map_route.hpp"
 #include "sim/random_scenario.hpp"
 
 namespace agv::eval {
@@ -23,6 +24,11 @@ namespace agv::eval {
 std::vector<std::string> suite_names();
 // `count` applies to the random suites (default 500).
 Result<std::vector<sim::Scenario>> make_suite(const std::string& name_or_file, int count, std::uint64_t seed);
+
+// `count` random start/goal pairs on a map (sim/map_route.hpp: a route, 0-2
+// obstacles on it, a person crossing in half the scenes), seeds derived from
+// `seed` as the random suites' are.
+Result<std::vector<sim::Scenario>> map_suite(const std::string& map_yaml, int count, std::uint64_t seed);
 
 // The trainer's validation set: `episodes` scenes of seed set 0 (never
 // trained on, never reported), split evenly over the random suites

@@ -54,33 +54,49 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
   if (!std::isfinite(sc.start.x) || !std::isfinite(sc.start.y) || !std::isfinite(sc.start.theta))
     return Status{StatusCode::invalid_argument, "start pose is not finite"};
   env.pose_ = sc.start;
+  env.map_ = sc.map;
   // The start must make sense: inside the aisle, on the path's first part.
   const PathProjection start = env.path_.project(sc.start.position());
   if (!(std::abs(start.lateral) < 0.5 * sc.aisle_width))
     return Status{StatusCode::invalid_argument, "the start lies " + config::plain(std::abs(start.lateral)) +
                                                     " m from the path, outside the aisle (half width " + config::plain(0.5 * sc.aisle_width) + " m)"};
   const double s0 = start.s;
-  env.goal_s_ = s0 + sc.goal_distance;
+  env.goal_s_ = sc.goal_distance > 0.0 ? s0 + sc.goal_distance : env.path_.length();
   if (env.goal_s_ > env.path_.length() + 1e-9)
     return Status{StatusCode::invalid_argument, "the goal (" + std::to_string(sc.goal_distance) +
                                                     " m ahead of the start) lies beyond the path end"};
+  if (!(env.goal_s_ > s0 + 0.5)) return Status{StatusCode::invalid_argument, "the goal lies less than 0.5 m ahead of the start"};
   env.max_steps_ = sc.max_steps > 0 ? sc.max_steps
-                                    : static_cast<int>(std::ceil(cfg.timeout_factor * sc.goal_distance / (cfg.speed * cfg.dt)));
+                                    : static_cast<int>(std::ceil(cfg.timeout_factor * (env.goal_s_ - s0) / (cfg.speed * cfg.dt)));
   env.rng_.reseed(sc.seed);
   env.gather_geometry();
 
   for (std::size_t i = 0; i < env.circles_.size(); ++i)
     if (overlaps(cfg.body, env.pose_, env.circles_[i]))
       return Status{StatusCode::invalid_argument, "the start pose overlaps obstacle " + std::to_string(i)};
-  for (const Segment& e : env.path_.edges())
-    if (overlaps(cfg.body, env.pose_, e)) return Status{StatusCode::invalid_argument, "the start pose touches an aisle edge"};
+  for (std::size_t i = 0; i < env.wall_count_; ++i)
+    if (overlaps(cfg.body, env.pose_, env.segments_[i]))
+      return Status{StatusCode::invalid_argument, env.map_ ? "the start pose touches a wall of the map" : "the start pose touches an aisle edge"};
   return env;
+}
+
+std::span<const Segment> Environment::walls_near(Vec2 p, double radius, std::vector<Segment>& out) const {
+  if (!map_) {
+    out.insert(out.end(), path_.edges().begin(), path_.edges().end());
+    return path_.edges();
+  }
+  const std::size_t first = out.size();
+  wall_ids_.clear();
+  map_->walls_near(p, radius, wall_ids_);
+  for (const std::uint32_t i : wall_ids_) out.push_back(map_->walls()[i]);
+  return std::span<const Segment>(out).subspan(first);
 }
 
 void Environment::gather_geometry() {
   circles_.clear();
   for (const MovingCircle& m : obstacles_) circles_.push_back(m.circle);
-  segments_.assign(path_.edges().begin(), path_.edges().end());
+  segments_.clear();
+  wall_count_ = walls_near(pose_.position(), cfg_.laser.range_max + cfg_.body.length, segments_).size();
   for (const OtherAgv& a : agvs_)
     for (const Segment& s : cfg_.body.sides(a.pose)) segments_.push_back(s);
 }
@@ -124,7 +140,8 @@ void Environment::set_driver(std::size_t i, std::shared_ptr<AgentDriver> driver)
 DriveCommand Environment::drive_agent(std::size_t i) {
   OtherAgv& a = agvs_[i];
   if (a.halted) return {};
-  std::vector<Segment> seen(path_.edges().begin(), path_.edges().end());
+  std::vector<Segment> seen;
+  walls_near(a.pose.position(), cfg_.laser.range_max + cfg_.body.length, seen);
   for (const Segment& s : cfg_.body.sides(pose_)) seen.push_back(s);
   for (std::size_t j = 0; j < agvs_.size(); ++j)
     if (j != i)
@@ -150,8 +167,9 @@ void Environment::record_agent_contacts() {
       if (overlaps(cfg_.body, a.pose, circles_[k])) hit.emplace(Contact::Kind::obstacle, static_cast<int>(k));
     for (std::size_t j = 0; j < agvs_.size() && !hit; ++j)
       if (j != i && overlaps(cfg_.body, a.pose, cfg_.body, agvs_[j].pose)) hit.emplace(Contact::Kind::agv, static_cast<int>(j));
-    for (std::size_t e = 0; e < path_.edges().size() && !hit; ++e)
-      if (overlaps(cfg_.body, a.pose, path_.edges()[e])) hit.emplace(Contact::Kind::edge, -1);
+    std::vector<Segment> walls;
+    for (const Segment& w : walls_near(a.pose.position(), cfg_.body.length, walls))
+      if (!hit && overlaps(cfg_.body, a.pose, w)) hit.emplace(map_ ? Contact::Kind::wall : Contact::Kind::edge, -1);
     if (hit && !a.touching) record(i, hit->first, hit->second);
     a.touching = hit.has_value();
   }
@@ -171,14 +189,19 @@ ZoneContacts Environment::zone_contacts(double curvature) const {
     if (norm(circle.center - pose_.position()) - circle.radius > reach) continue;
     test(Circle{to_body(pose_, circle.center), circle.radius}, c.collision_obstacle, c.warning_obstacle);
   }
-  const std::size_t edges = path_.edges().size();
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    const Segment& s = segments_[i];
-    if (distance_to_segment(pose_.position(), s) > reach) continue;
-    const Segment body{to_body(pose_, s.a), to_body(pose_, s.b)};
-    if (i < edges) test(body, c.collision_edge, c.warning_edge);
-    else test(body, c.collision_obstacle, c.warning_obstacle);  // other AGVs are obstacles
-  }
+  // The aisle edges are D_edge (walls, or on a map the lane's lines); all
+  // else is an obstacle: the map's walls and the other AGVs.
+  auto test_segments = [&](std::span<const Segment> segments, bool edge) {
+    for (const Segment& s : segments) {
+      if (distance_to_segment(pose_.position(), s) > reach) continue;
+      const Segment body{to_body(pose_, s.a), to_body(pose_, s.b)};
+      if (edge) test(body, c.collision_edge, c.warning_edge);
+      else test(body, c.collision_obstacle, c.warning_obstacle);
+    }
+  };
+  const std::span<const Segment> segments(segments_);
+  test_segments(path_.edges(), true);
+  test_segments(map_ ? segments : segments.subspan(wall_count_), false);
   return c;
 }
 
@@ -235,8 +258,11 @@ StepResult Environment::step(double curvature, double speed) {
   for (std::size_t i = 0; i < agvs_.size() && outcome_ == Outcome::running; ++i)
     if (overlaps(cfg_.body, pose_, cfg_.body, agvs_[i].pose))
       contact(Outcome::collision, Contact::Kind::agv, static_cast<int>(i), "agv " + std::to_string(i), at_fault(agvs_[i].pose.position()));
-  for (std::size_t i = 0; i < path_.edges().size() && outcome_ == Outcome::running; ++i)
-    if (overlaps(cfg_.body, pose_, path_.edges()[i])) contact(Outcome::edge, Contact::Kind::edge, -1, "edge", true);
+  for (std::size_t i = 0; i < wall_count_ && outcome_ == Outcome::running; ++i)
+    if (overlaps(cfg_.body, pose_, segments_[i])) {
+      if (map_) contact(Outcome::collision, Contact::Kind::wall, -1, "wall", true);
+      else contact(Outcome::edge, Contact::Kind::edge, -1, "edge", true);
+    }
 
   if (outcome_ == Outcome::running && completed(before)) outcome_ = Outcome::success;
   if (outcome_ == Outcome::running && steps_ >= max_steps_) outcome_ = Outcome::timeout;

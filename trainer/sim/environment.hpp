@@ -47,10 +47,10 @@ enum class Outcome { running, success, collision, edge, timeout };
 const char* to_string(Outcome o);
 
 struct Contact {
-  enum class Kind { obstacle, agv, edge };
+  enum class Kind { obstacle, agv, edge, wall };  // wall: of the scenario's map
   Kind kind = Kind::obstacle;
-  int index = -1;    // which obstacle or AGV (-1 for an edge)
-  std::string with;  // the same, for people: "obstacle 0", "agv 1", "edge"
+  int index = -1;    // which obstacle or AGV (-1 for an edge or a wall)
+  std::string with;  // the same, for people: "obstacle 0", "agv 1", "edge", "wall"
   Vec2 at;           // the AGV centre at the first contact
   // The ego's doing, unless it stood still or was moving away from what hit
   // it (a person walking into a waiting AGV is not the AGV's collision).
@@ -87,7 +87,7 @@ inline constexpr double kArrivalTolerance = 0.3;  // [m] of path arc length shor
 // A contact of another AGV (the ego's own contact is Environment::contact()).
 struct AgentContact {
   int agv = -1;
-  Contact::Kind kind = Contact::Kind::obstacle;  // obstacle, agv or edge
+  Contact::Kind kind = Contact::Kind::obstacle;  // obstacle, agv, edge or wall
   int index = -1;
   int step = 0;
   Vec2 at;
@@ -99,6 +99,9 @@ class Environment {
 
   const EnvConfig& config() const { return cfg_; }
   const GlobalPath& path() const { return path_; }
+  // The scenario's map, if it has one: then its walls are physical and the
+  // aisle edges are only the lane the planner is given.
+  const maps::MapWorld* map() const { return map_.get(); }
   const Pose2& pose() const { return pose_; }
   double speed() const { return speed_; }
   double goal_s() const { return goal_s_; }
@@ -128,6 +131,9 @@ class Environment {
   DriveCommand drive_agent(std::size_t i);
   void record_agent_contacts();
   void gather_geometry();
+  // The walls an AGV at `p` can see or touch: the aisle edges, or the map's
+  // walls within `radius` (the laser's range for seeing, the body's for touching).
+  std::span<const Segment> walls_near(Vec2 p, double radius, std::vector<Segment>& out) const;
   bool completed(const Pose2& before) const;
 
   EnvConfig cfg_;
@@ -145,10 +151,13 @@ class Environment {
   std::optional<Contact> contact_;
   std::vector<AgentContact> agent_contacts_;
   ProtectiveField field_;
+  std::shared_ptr<const maps::MapWorld> map_;
   // Scratch, rebuilt after every move: obstacles as circles, and segments
-  // (edges first, then the other AGVs' sides).
+  // (the walls first, then the other AGVs' sides).
   std::vector<Circle> circles_;
   std::vector<Segment> segments_;
+  std::size_t wall_count_ = 0;  // of segments_
+  mutable std::vector<std::uint32_t> wall_ids_;
 };
 
 // Densify + CHOLMOD-smooth a scenario path into a GlobalPath.

@@ -13,6 +13,7 @@
 
 #include "config/yaml_section.hpp"
 #include "files/small_file.hpp"
+#include "sim/map_route.hpp"
 
 namespace agv::sim {
 namespace {
@@ -134,18 +135,38 @@ std::vector<PathItem> path_items(const YAML::Node& node, const std::string& key)
 
 Scenario parse(const YAML::Node& root) {
   if (!root.IsMap()) fail(root, "<root>", "a scenario is a mapping");
-  if (auto p = config::key_problem(root, {"name", "aisle_width", "path", "start", "obstacles", "agvs", "seed", "goal_distance", "max_steps"}))
+  if (auto p = config::key_problem(root, {"name", "aisle_width", "path", "start", "obstacles", "agvs", "seed", "goal_distance", "max_steps",
+                                          "map", "from", "to"}))
     fail(p->at, p->key, p->what);
   Scenario sc;
   if (root["name"]) {
     if (!root["name"].IsScalar()) fail(root["name"], "name", "expected a text");
     sc.name = root["name"].Scalar();
   }
-  sc.aisle_width = bounded(positive(root, "aisle_width", "aisle_width"), root["aisle_width"], "aisle_width", 0.0, kMaxAisleWidth);
-  if (!root["path"]) fail(root, "path", "missing");
-  sc.path = path_items(root["path"], "path");
-  if (!root["start"]) fail(root, "start", "missing");
-  sc.start = pose(root["start"], "start");
+  if (const YAML::Node m = root["map"]) {
+    if (!m.IsScalar() || m.Scalar().empty()) fail(m, "map", "expected a map_server YAML file name");
+    sc.map_file = m.Scalar();
+  }
+  // On a map, a route may be planned instead of given: `from` and `to`.
+  const bool planned = root["from"] || root["to"];
+  if (planned) {
+    if (sc.map_file.empty()) fail(root["from"] ? root["from"] : root["to"], root["from"] ? "from" : "to", "needs a map: to plan the route on");
+    if (root["path"] || root["start"]) fail(root["path"] ? root["path"] : root["start"], root["path"] ? "path" : "start", "goes with a given route, not with from/to");
+    if (!root["from"] || !root["to"]) fail(root, root["from"] ? "to" : "from", "missing (from and to go together)");
+    sc.from = point(root["from"], "from");
+    sc.to = point(root["to"], "to");
+    sc.goal_distance = 0.0;
+  }
+  if (root["aisle_width"] || !planned)
+    sc.aisle_width = bounded(positive(root, "aisle_width", "aisle_width"), root["aisle_width"], "aisle_width", 0.0, kMaxAisleWidth);
+  else
+    sc.aisle_width = 0.0;  // from the map's free space along the route
+  if (!planned) {
+    if (!root["path"]) fail(root, "path", "missing");
+    sc.path = path_items(root["path"], "path");
+    if (!root["start"]) fail(root, "start", "missing");
+    sc.start = pose(root["start"], "start");
+  }
   if (const YAML::Node obs = root["obstacles"]) {
     if (!obs.IsSequence()) fail(obs, "obstacles", "expected a list");
     if (obs.size() > kMaxObstacles) fail(obs, "obstacles", std::to_string(obs.size()) + " exceed the limit of " + std::to_string(kMaxObstacles));
@@ -206,6 +227,7 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
   try {
     const YAML::Node root = YAML::Load(yaml_text);
     Scenario sc = parse(root);
+    if (sc.from) return sc;  // the route comes from the map, in load_scenario
     auto dense = densify_path(sc.path, 0.05);
     if (!dense.ok()) return Status{dense.status().code(), source + ": key 'path': " + dense.status().message()};
     if (auto at = first_crossing(*dense))
@@ -228,7 +250,27 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
 Result<Scenario> load_scenario(const std::string& path) {
   auto text = files::read_small_file(path, kMaxScenarioBytes);
   if (!text.ok()) return Status{text.status().code(), "scenario: " + text.status().message()};
-  return parse_scenario(*text, path);
+  auto sc = parse_scenario(*text, path);
+  if (!sc.ok() || sc->map_file.empty()) return sc;
+  namespace fs = std::filesystem;
+  const fs::path map_path = fs::path(sc->map_file).is_absolute() ? fs::path(sc->map_file) : fs::path(path).parent_path() / sc->map_file;
+  auto world = maps::MapWorld::load(map_path.string());
+  if (!world.ok()) return Status{world.status().code(), path + ": key 'map': " + world.status().message()};
+  if (!sc->from) {
+    sc->map = *world;
+    return sc;
+  }
+  auto routed = map_route_scenario(*world, *sc->from, *sc->to);
+  if (!routed.ok()) return Status{routed.status().code(), path + ": key 'from': " + routed.status().message()};
+  // The file's own parts on the planned route.
+  routed->name = sc->name;
+  routed->obstacles = std::move(sc->obstacles);
+  routed->agvs = std::move(sc->agvs);
+  routed->seed = sc->seed;
+  routed->max_steps = sc->max_steps;
+  routed->from = sc->from, routed->to = sc->to;
+  if (sc->aisle_width > 0.0) routed->aisle_width = sc->aisle_width;
+  return routed;
 }
 
 std::optional<Vec2> first_crossing(const std::vector<Vec2>& pts) {

@@ -3,6 +3,7 @@
 // the other AGVs of one episode. Loaded from YAML (see trainer/scenarios/ for
 // the format, documented in README.md) or drawn by random_scenario.hpp.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -10,6 +11,7 @@
 
 #include "agv/status.hpp"
 #include "agv/vec2.hpp"
+#include "maps/map_world.hpp"
 #include "sim/obstacle_motion.hpp"
 
 namespace agv::sim {
@@ -64,14 +66,24 @@ struct Scenario {
   std::vector<AgvSpec> agvs;
   std::uint64_t seed = 0;
   // The local target p_target lies this far along the path ahead of the
-  // start's projection (Table 2: 5 m ahead of where avoidance starts).
+  // start's projection (Table 2: 5 m ahead of where avoidance starts);
+  // 0: the path's end (routes on maps).
   double goal_distance = 5.0;
   int max_steps = 0;  // 0: derived from the goal distance (see EnvConfig)
+  // On a map (Nav2 map_server YAML): its walls are what the laser sees and
+  // what the AGV can hit, and the aisle is a lane around the path, not walls.
+  // A file names it as `map:` (relative to the file) and gives either `path`
+  // and `start`, or `from` and `to` (the route is planned: sim/map_route.hpp).
+  std::string map_file;
+  std::shared_ptr<const maps::MapWorld> map;
+  std::optional<Vec2> from, to;
 };
 
 // Parses YAML text; `source` names the file in error messages. Errors are
 // one line: "FILE:LINE: key 'path[2].arc.radius': must be positive".
+// Reads no other file: a `map:` stays a name (map_file) until load_scenario.
 Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string& source = "<string>");
+// Parses a file and loads its map (planning the route from `from` to `to`).
 Result<Scenario> load_scenario(const std::string& path);
 
 // Dense polyline of a path (spacing <= `spacing` metres along lines and arcs);

@@ -75,7 +75,9 @@ Canvas blank_canvas(const sim::Environment& env, const std::vector<TrajectoryLay
     for (const Pose2& p : l.poses) grow(p.position(), 0.5);
   // Movers may leave the aisle (a person walking on): the picture keeps to
   // the aisle and what the AGV drove, and clips them.
-  const double margin = 0.4, ppm = opts.pixels_per_metre;
+  // A route across a map would make a huge picture: at most 2400 pixels a side.
+  const double margin = env.map() ? 2.0 : 0.4;
+  const double ppm = std::min(opts.pixels_per_metre, 2400.0 / std::max(1.0, std::max(x1 - x0, y1 - y0) + 2.0 * margin));
   const double header = (26.0 + 22.0 * static_cast<double>(layers.size())) / ppm;
   x0 -= margin, y0 -= margin, x1 += margin, y1 += margin + header;
   return {cv::Mat(static_cast<int>(std::ceil((y1 - y0) * ppm)), static_cast<int>(std::ceil((x1 - x0) * ppm)), CV_8UC3,
@@ -84,7 +86,13 @@ Canvas blank_canvas(const sim::Environment& env, const std::vector<TrajectoryLay
 }
 
 void draw_aisle(Canvas& c, const sim::Environment& env) {
-  for (const Segment& e : env.path().edges()) cv::line(c.img, c.f(e.a), c.f(e.b), {30, 30, 30}, 3, cv::LINE_AA);
+  if (const maps::MapWorld* map = env.map()) {
+    // The map's walls, and the lane (only lines on the floor) in light grey.
+    for (const Segment& w : map->walls()) cv::line(c.img, c.f(w.a), c.f(w.b), {30, 30, 30}, 2, cv::LINE_AA);
+    for (const Segment& e : env.path().edges()) cv::line(c.img, c.f(e.a), c.f(e.b), {200, 200, 200}, 1, cv::LINE_AA);
+  } else {
+    for (const Segment& e : env.path().edges()) cv::line(c.img, c.f(e.a), c.f(e.b), {30, 30, 30}, 3, cv::LINE_AA);
+  }
   std::vector<cv::Point> path;
   for (Vec2 p : env.path().points()) path.push_back(c.f(p));
   cv::polylines(c.img, path, false, {160, 160, 160}, 1, cv::LINE_AA);
