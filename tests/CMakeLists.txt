@@ -76,6 +76,14 @@ if(AGV_BUILD_TRAINER)
   target_compile_definitions(agv_sim_tests PRIVATE AGV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/trainer/scenarios")
   gtest_discover_tests(agv_sim_tests)
 
+  # Maps: files drawn by the tests with OpenCV, and ../shared's public maps when present.
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  add_executable(agv_map_tests maps/map_test.cpp)
+  target_link_libraries(agv_map_tests PRIVATE agv_maps agv_sim agv_policies agv_eval opencv_core opencv_imgproc opencv_imgcodecs
+                                              GTest::gtest_main)
+  target_compile_definitions(agv_map_tests PRIVATE AGV_TEST_SRC="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(agv_map_tests)
+
   add_executable(agv_learn_tests
     learn/mlp_test.cpp
     learn/replay_buffer_test.cpp

@@ -21,19 +21,31 @@ Collector::Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfi
   }
 }
 
-const sim::RandomScenarioConfig& Collector::draw_kind() {
-  if (kinds_.size() == 1) return kinds_.front().scenes;  // no draw: a run without a mixture repeats as before
-  return kinds_[pick_scene_kind(kinds_, rng_.uniform())].scenes;
+const SceneKind& Collector::draw_kind() {
+  if (kinds_.size() == 1) return kinds_.front();  // no draw: a run without a mixture repeats as before
+  return kinds_[pick_scene_kind(kinds_, rng_.uniform())];
+}
+
+// A scene of `kind`: an aisle, or a route on one of its maps.
+Result<sim::Scenario> Collector::draw_scenario(const SceneKind& kind, std::uint64_t seed) {
+  if (kind.maps.empty()) return sim::random_scenario(kind.scenes, seed);
+  sim::RandomMapConfig cfg;
+  cfg.obstacles_min = std::min(kind.scenes.obstacles_min, 20);
+  cfg.obstacles_max = std::min(kind.scenes.obstacles_max, 20);
+  cfg.crossing_probability = kind.scenes.crossing_probability;
+  return sim::random_map_scenario(kind.maps[seed % kind.maps.size()], cfg, seed);
 }
 
 sim::Environment Collector::draw_environment() {
-  const sim::RandomScenarioConfig& kind = draw_kind();
+  const SceneKind& kind = draw_kind();
   // Training scenarios use seeds below 2^32; evaluation draws from 2^40 up.
+  // Every map gave a scene when the config was read (train_config.cpp).
   for (;;) {
     const std::uint64_t seed = rng_.next() & 0xffffffffULL;
-    const sim::Scenario scenario = sim::random_scenario(kind, seed);
-    auto env = sim::Environment::create(scenario, env_cfg_);
-    if (env.ok() && attach_training_drivers(*env, scenario, current_, action_).ok()) return std::move(env).value();
+    const Result<sim::Scenario> scenario = draw_scenario(kind, seed);
+    if (!scenario.ok()) continue;
+    auto env = sim::Environment::create(*scenario, env_cfg_);
+    if (env.ok() && attach_training_drivers(*env, *scenario, current_, action_).ok()) return std::move(env).value();
   }
 }
 

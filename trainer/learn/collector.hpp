@@ -39,7 +39,8 @@ class Collector {
   sim::Rng& rng() { return rng_; }
 
  private:
-  const sim::RandomScenarioConfig& draw_kind();
+  const SceneKind& draw_kind();
+  static Result<sim::Scenario> draw_scenario(const SceneKind& kind, std::uint64_t seed);
   sim::Environment draw_environment();
   void reset(std::size_t i);
   void observe(std::size_t i, std::span<float> out);

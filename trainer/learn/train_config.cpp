@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <sstream>
 
 #include "agv/state_spec.hpp"
@@ -41,7 +42,28 @@ namespace {
 // The keys of one kind of random scene, at env and in each env.mixture entry.
 const std::vector<const char*> kSceneKeys{"obstacles_min",        "obstacles_max", "curve_probability",    "moving_probability",
                                           "other_agvs",           "other_agv_planners", "same_way_probability", "crossing_probability",
-                                          "cart_probability"};
+                                          "cart_probability", "maps"};
+
+// env.maps: map_server YAML files, relative to the config file. Each must
+// give a scene here, so that a map with no route fails now, not as a worker
+// that keeps drawing.
+std::vector<std::shared_ptr<const maps::MapWorld>> read_maps(const config::Section& e, const std::string& path,
+                                                             std::vector<std::shared_ptr<const maps::MapWorld>> fallback) {
+  const YAML::Node list = e.child("maps");
+  if (!list) return fallback;
+  if (!list.IsSequence() || list.size() > 16) e.fail(list, e.name("maps"), "expected a list of at most 16 map_server YAML files");
+  std::vector<std::shared_ptr<const maps::MapWorld>> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = e.name("maps") + "[" + std::to_string(i) + "]";
+    if (!list[i].IsScalar() || list[i].Scalar().empty()) e.fail(list[i], key, "expected a file name");
+    const std::filesystem::path file = std::filesystem::path(path).parent_path() / list[i].Scalar();
+    auto world = maps::MapWorld::load(std::filesystem::path(list[i].Scalar()).is_absolute() ? list[i].Scalar() : file.string());
+    if (!world.ok()) e.fail(list[i], key, world.status().message());
+    if (auto sc = sim::random_map_scenario(*world, {}, 0); !sc.ok()) e.fail(list[i], key, sc.status().message());
+    out.push_back(*world);
+  }
+  return out;
+}
 
 void read_scene_keys(const config::Section& e, sim::RandomScenarioConfig& sc) {
   e.integer("obstacles_min", sc.obstacles_min, 0, 32);
@@ -58,7 +80,8 @@ void read_scene_keys(const config::Section& e, sim::RandomScenarioConfig& sc) {
 
 // env.mixture: a list of scene kinds, each `weight` plus the scene keys that
 // differ from env's own.
-std::vector<SceneKind> read_mixture(const config::Section& e, const sim::RandomScenarioConfig& base, const std::string& path) {
+std::vector<SceneKind> read_mixture(const config::Section& e, const sim::RandomScenarioConfig& base,
+                                    const std::vector<std::shared_ptr<const maps::MapWorld>>& base_maps, const std::string& path) {
   const YAML::Node list = e.child("mixture");
   constexpr std::size_t kMaxKinds = 16;
   if (!list.IsSequence() || list.size() < 1 || list.size() > kMaxKinds)
@@ -68,9 +91,10 @@ std::vector<SceneKind> read_mixture(const config::Section& e, const sim::RandomS
   std::vector<SceneKind> kinds;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const config::Section k(list[i], "env.mixture[" + std::to_string(i) + "]", path, keys);
-    SceneKind kind{1.0, base};
+    SceneKind kind{1.0, base, base_maps};
     k.number("weight", kind.weight, 1e-6, 1e6);
     read_scene_keys(k, kind.scenes);
+    kind.maps = read_maps(k, path, base_maps);
     kinds.push_back(std::move(kind));
   }
   return kinds;
@@ -90,7 +114,7 @@ std::size_t pick_scene_kind(const std::vector<SceneKind>& kinds, double u) {
 }
 
 std::vector<SceneKind> TrainConfig::scene_kinds() const {
-  return mixture.empty() ? std::vector<SceneKind>{{1.0, scenarios}} : mixture;
+  return mixture.empty() ? std::vector<SceneKind>{{1.0, scenarios, maps}} : mixture;
 }
 
 // Every key, its bounds and its meaning: trainer/configs/default.yaml.
@@ -111,7 +135,8 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
       e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
       e.integer("state_version", c.state_version, 1, agv::StateSpec::kLatestVersion);
       read_scene_keys(e, c.scenarios);
-      if (e.has("mixture")) c.mixture = read_mixture(e, c.scenarios, path);
+      c.maps = read_maps(e, path, {});
+      if (e.has("mixture")) c.mixture = read_mixture(e, c.scenarios, c.maps, path);
     }
     if (top.has("reward")) {
       const config::Section r(top.child("reward"), "reward", path, {"tangent", "normal", "collision", "zone", "stop_cost"});

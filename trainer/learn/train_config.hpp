@@ -6,6 +6,7 @@
 #include "agv/status.hpp"
 #include "learn/ddpg.hpp"
 #include "sim/environment.hpp"
+#include "sim/map_route.hpp"
 #include "sim/random_scenario.hpp"
 #include "sim/reward.hpp"
 
@@ -24,6 +25,9 @@ struct NoiseConfig {
 struct SceneKind {
   double weight = 1.0;
   sim::RandomScenarioConfig scenes;
+  // env.maps: scenes on these maps instead (sim/map_route.hpp: random routes
+  // with obstacles_min..max obstacles and crossing_probability people).
+  std::vector<std::shared_ptr<const maps::MapWorld>> maps;
 };
 
 // The kind that u in [0, 1) falls on, each kind taking its weight's share.
@@ -33,7 +37,8 @@ struct TrainConfig {
   std::uint64_t seed = 1;
   int envs_per_worker = 8;
   sim::RandomScenarioConfig scenarios;  // the env keys; with env.mixture, what every kind starts from
-  std::vector<SceneKind> mixture;       // env.mixture: empty = every scene from `scenarios`
+  std::vector<std::shared_ptr<const maps::MapWorld>> maps;  // env.maps (files relative to the config)
+  std::vector<SceneKind> mixture;       // env.mixture: empty = every scene from `scenarios` (and `maps`)
   sim::RewardConfig reward;
   int state_version = 1;  // env.state_version: 2 adds S_motion (per-sector range rates)
   LearnerConfig learner;
