@@ -79,7 +79,7 @@ if(AGV_BUILD_TRAINER)
   # Maps: files drawn by the tests with OpenCV, and ../shared's public maps when present.
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
   add_executable(agv_map_tests maps/map_test.cpp)
-  target_link_libraries(agv_map_tests PRIVATE agv_maps agv_sim agv_policies agv_eval opencv_core opencv_imgproc opencv_imgcodecs
+  target_link_libraries(agv_map_tests PRIVATE agv_maps agv_sim agv_policies agv_eval agv_learn opencv_core opencv_imgproc opencv_imgcodecs
                                               GTest::gtest_main)
   target_compile_definitions(agv_map_tests PRIVATE AGV_TEST_SRC="${CMAKE_CURRENT_SOURCE_DIR}")
   gtest_discover_tests(agv_map_tests)

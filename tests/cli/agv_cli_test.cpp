@@ -394,3 +394,50 @@ TEST(AgvReplay, RealCarmenLogsFromSharedDataReplayWithoutErrorsOrUnsafeMoves) {
 }
 
 }  // namespace
+
+namespace {
+
+// A 12 x 6 m hall at 0.05 m per pixel with a shelf in the middle, as a PGM
+// written by hand and its map_server YAML; returns the YAML's path.
+std::string drawn_hall() {
+  const std::string dir = std::string(AGV_TEST_TMP) + "/hall_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const int w = 240, h = 120;
+  std::string pgm = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
+  for (int row = 0; row < h; ++row)
+    for (int col = 0; col < w; ++col) {
+      const bool wall = row < 2 || col < 2 || row >= h - 2 || col >= w - 2;
+      const bool shelf = col >= 80 && col < 160 && row >= 50 && row < 70;
+      pgm += static_cast<char>(wall || shelf ? 0 : 254);
+    }
+  std::ofstream(dir + "/hall.pgm", std::ios::binary) << pgm;
+  std::ofstream(dir + "/hall.yaml") << "image: hall.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  return dir + "/hall.yaml";
+}
+
+TEST(AgvMap, SimDrivesAPlannedRouteAndEvalGivesEveryEvalKey) {
+  const std::string map = drawn_hall();
+  const std::string png = std::string(AGV_TEST_TMP) + "/hall_route.png";
+  std::filesystem::remove(png);
+  // Round the shelf: from its left to its right, below it.
+  const CommandResult sim = agv("sim --map " + map + " --from 1.5,1.5 --to 10.5,1.5 --json --png " + png);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_EQ(nlohmann::json::parse(sim.out)["outcome"], "success") << sim.out.substr(0, 300);
+  EXPECT_TRUE(std::filesystem::exists(png));
+  const CommandResult eval = agv("eval --map " + map + " --planner all --episodes 6 --seed 3 --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const auto j = nlohmann::json::parse(eval.out);
+  const CommandResult suite = agv("eval --planner tentacle-rule --suite random-static --episodes 2 --json");
+  ASSERT_EQ(suite.exit_code, 0) << suite.err;
+  const auto every_eval = nlohmann::json::parse(suite.out);
+  for (const char* p : {"drl", "drl+shield", "tentacle-rule", "apf"}) {
+    ASSERT_TRUE(j.contains(p)) << p;
+    EXPECT_EQ(j[p]["episodes"], 6);
+    for (const auto& [key, value] : every_eval.items())
+      if (key != "planner" && key != "suite") EXPECT_TRUE(j[p].contains(key)) << p << " lacks " << key;
+  }
+  EXPECT_EQ(j["tentacle-rule"]["static_collision_rate"], 0.0);
+  EXPECT_EQ(agv("eval --map " + map + " --suite random-static").exit_code, 2);
+}
+
+}  // namespace

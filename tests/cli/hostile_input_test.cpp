@@ -130,6 +130,37 @@ TEST(HostileScenario, EveryBadScenarioIsOneClearLineAndExitTwo) {
   EXPECT_EQ(missing.err.find(AGV_TEST_SRC), std::string::npos) << missing.err;
 }
 
+TEST(HostileMap, EveryBadMapIsOneClearLineAndExitTwo) {
+  const fs::path d = fresh("map");
+  // A 4 x 4 m room at 0.1 m per pixel, written as a PGM by hand.
+  std::string pgm = "P5\n40 40\n255\n";
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) pgm += static_cast<char>(x == 0 || y == 0 || x == 39 || y == 39 ? 0 : 254);
+  write(d / "room.pgm", pgm);
+  write(d / "huge.pgm", "P5\n# a small file declaring a huge image\n200000 200000\n255\n" + std::string(64, '\0'));
+  write(d / "junk.png", "\x89PNG\r\n\x1a\n not really");
+  const std::string keys = "resolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"image: huge.pgm\n" + keys, "declares 200000 x 200000 pixels, beyond the limit"},
+      {"image: junk.png\n" + keys, "not an image OpenCV can read"},
+      {"image: .\n" + keys, "no image file"},
+      {"image: room.pgm\n" + keys + "free_tresh: 0.1\n", "key 'free_tresh': unknown key"},
+      {"image: room.pgm\nresolution: nan\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "key 'resolution'"},
+      {"\x01\x02 not yaml: [", "map"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string file = write(d / ("m" + std::to_string(i) + ".yaml"), cases[i].first);
+    expect_refused(agv_exec({"eval", "--map", file, "--planner", "tentacle-rule", "--episodes", "2"}), 2, cases[i].second,
+                   "map " + std::to_string(i));
+  }
+  expect_refused(agv_exec({"eval", "--map", "/dev/zero"}), 2, "is not a regular file", "/dev/zero");
+  const std::string room = write(d / "room.yaml", "image: room.pgm\n" + keys);
+  expect_refused(agv_exec({"sim", "--map", room, "--from", "0.05,2", "--to", "3,2"}), 2, "the start (0.05, 2) is", "start in a wall");
+  expect_refused(agv_exec({"sim", "--map", room, "--from", "1,2", "--to", "nan,2"}), 2, "the goal (nan, 2) lies outside the map", "NaN goal");
+  expect_refused(agv_exec({"sim", "--map", room, "--from", "1,2"}), 2, "--map needs --from X,Y and --to X,Y", "no goal");
+  expect_refused(agv_exec({"eval", "--map", room, "--planner", "tentacle-rule"}), 2, "found no start and goal", "a room too small for routes");
+}
+
 TEST(HostileTrain, NothingIsLostAndNothingHangs) {
   const fs::path d = fresh("train");
   const std::string out = (d / "run").string();

@@ -12,6 +12,7 @@
 #include "eval/episode.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/suites.hpp"
+#include "learn/train_config.hpp"
 #include "maps/grid_planner.hpp"
 #include "policies/scripted_policies.hpp"
 #include "sim/environment.hpp"
@@ -293,6 +294,29 @@ TEST(MapRoute, RandomScenesAreSeededAndLeaveRoomBesideEveryObstacle) {
     ASSERT_TRUE(env.ok()) << seed << ": " << env.status().to_string();
     for (const sim::MovingCircle& o : env->obstacles())
       if (!o.motion.moves()) EXPECT_GE((*world)->clearance(o.circle.center), o.circle.radius) << seed;
+  }
+}
+
+TEST(TrainingOnMaps, EnvMapsAreReadRelativeToTheConfigAndCheckedWhenRead) {
+  TempDir dir;
+  cv::Mat img = room(20, 12);
+  save_map(dir, img);
+  write_text(dir.file("train.yaml"), "env:\n  obstacles_max: 1\n  maps: [room.yaml]\n  mixture:\n    - {weight: 1}\n    - {weight: 2, maps: []}\n");
+  auto cfg = learn::load_train_config(dir.file("train.yaml"));
+  ASSERT_TRUE(cfg.ok()) << cfg.status().to_string();
+  const std::vector<learn::SceneKind> kinds = cfg->scene_kinds();
+  ASSERT_EQ(kinds.size(), 2u);
+  ASSERT_EQ(kinds[0].maps.size(), 1u);  // inherited from env
+  EXPECT_TRUE(kinds[1].maps.empty());   // turned off
+  EXPECT_EQ(kinds[0].maps[0]->map().width(), 400);
+  // A map that is missing, or too small for any route, fails as the config is read.
+  cv::imwrite(dir.file("tiny.pgm"), room(1.0, 1.0));
+  write_text(dir.file("tiny.yaml"), map_yaml("tiny.pgm"));
+  for (const auto& [maps, expect] : {std::pair{"[nothere.yaml]", "env.maps[0]"}, std::pair{"[room.yaml, tiny.yaml]", "env.maps[1]"}}) {
+    write_text(dir.file("bad.yaml"), std::string("env:\n  maps: ") + maps + "\n");
+    auto bad = learn::load_train_config(dir.file("bad.yaml"));
+    ASSERT_FALSE(bad.ok()) << maps;
+    EXPECT_NE(bad.status().message().find(expect), std::string::npos) << bad.status().message();
   }
 }
 

@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
@@ -97,6 +101,40 @@ Cell read_pixel(const cv::Mat& img, int row, int col, const MapYaml& m) {
   return classify(p, m);
 }
 
+// Width x height from a PNG or PNM header, before anything is decoded: a
+// small file may declare a huge image, and decoding would allocate it all.
+// Other formats: none (OpenCV's own pixel limit applies). A PNG without its
+// IHDR chunk: -1 x -1 (libpng would print its own complaint).
+std::optional<std::pair<std::int64_t, std::int64_t>> declared_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[64] = {};
+  in.read(head, sizeof head);
+  const auto got = in.gcount();
+  const auto byte = [&](int i) { return static_cast<std::uint8_t>(head[i]); };
+  if (got >= 8 && std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    if (got < 24 || std::memcmp(head + 12, "IHDR", 4) != 0) return std::pair{std::int64_t{-1}, std::int64_t{-1}};
+    auto be32 = [&](int i) { return (std::int64_t{byte(i)} << 24) | (byte(i + 1) << 16) | (byte(i + 2) << 8) | byte(i + 3); };
+    return std::pair{be32(16), be32(20)};
+  }
+  if (got >= 2 && head[0] == 'P' && head[1] >= '1' && head[1] <= '6') {
+    std::istringstream text(std::string(head + 2, static_cast<std::size_t>(got - 2)));
+    std::vector<std::int64_t> numbers;
+    std::string word;
+    while (numbers.size() < 2 && text >> word) {
+      if (word[0] == '#') {  // a comment runs to the end of its line
+        std::getline(text, word);
+        continue;
+      }
+      char* end = nullptr;
+      const long long v = std::strtoll(word.c_str(), &end, 10);
+      if (*end != '\0' || v < 0) return std::nullopt;
+      numbers.push_back(v);
+    }
+    if (numbers.size() == 2) return std::pair{numbers[0], numbers[1]};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Result<OccupancyMap> OccupancyMap::create(int width, int height, double resolution, Vec2 origin, std::vector<Cell> cells) {
@@ -130,6 +168,11 @@ Result<OccupancyMap> OccupancyMap::load(const std::string& yaml_path) {
   std::error_code ec;
   if (!fs::is_regular_file(image, ec))
     return Status{StatusCode::io_error, yaml_path + ": key 'image': no image file " + image.string()};
+  const auto size = declared_size(image.string());
+  if (size && size->first < 0) return Status{StatusCode::parse_error, image.string() + ": not an image OpenCV can read (a PNG without its header chunk)"};
+  if (size && size->first > kMaxMapCells / std::max<std::int64_t>(1, size->second))
+    return Status{StatusCode::out_of_range, image.string() + ": declares " + std::to_string(size->first) + " x " + std::to_string(size->second) +
+                                                " pixels, beyond the limit of " + std::to_string(kMaxMapCells) + " cells"};
   const cv::Mat img = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
   if (img.empty()) return Status{StatusCode::parse_error, image.string() + ": not an image OpenCV can read (PGM, PNG, BMP, ...)"};
   if (img.depth() != CV_8U)
