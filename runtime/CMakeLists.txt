@@ -8,6 +8,7 @@ add_library(agv_runtime
   src/segment_grid.cpp
   src/global_path.cpp
   src/state_spec.cpp
+  src/lane_returns.cpp
   src/state_builder.cpp
   src/scan_resampler.cpp
   src/action.cpp

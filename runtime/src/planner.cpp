@@ -81,7 +81,9 @@ Decision Planner::decide(std::span<const LaserScan> scans, const Pose2& pose, co
 }
 
 Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg)
-    : cfg_(cfg), session_(std::move(model)), builder_(cfg.spec), state_(cfg.spec.size()), output_(cfg.action.size()) {}
+    : cfg_(cfg), session_(std::move(model)), builder_(cfg.spec), state_(cfg.spec.size()), output_(cfg.action.size()) {
+  builder_.set_lane_returns(cfg.lane_returns);
+}
 
 Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path) {
   return decide(scan, pose, path, last_speed_, -1.0);

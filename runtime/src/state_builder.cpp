@@ -16,8 +16,10 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   // Room for the edges near the AGV on any ordinary path, so that a planner
   // built off the control thread (a hot-swapped model) never allocates there.
   near_edges_.reserve(512);
+  lane_edges_.reserve(512);
   edge_ids_.reserve(512);
   const int n = spec_.laser.beams;
+  wedges_ = sector_wedges(spec_.laser, spec_.sectors);
   beam_cos_.resize(n);
   beam_sin_.resize(n);
   xs_.resize(n);
@@ -49,6 +51,7 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
 
 void StateBuilder::prepare(const GlobalPath& path) {
   if (near_edges_.capacity() < path.edges().size()) near_edges_.reserve(path.edges().size());
+  if (lane_edges_.capacity() < path.edges().size()) lane_edges_.reserve(path.edges().size());
   if (edge_ids_.capacity() < path.edges().size()) edge_ids_.reserve(path.edges().size());
 }
 
@@ -109,13 +112,19 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
   // Only edges the longest zone could reach matter: the zone stays within
   // length + width/2 of o.
   const double reach = spec_.zones.warning.length + 0.5 * spec_.zones.warning.width;
+  // And for the lane's returns, what the laser could see.
+  const double seen = lane_returns_ ? spec_.laser.range_max + norm(spec_.laser.mount) : 0.0;
   near_edges_.clear();
+  lane_edges_.clear();
   edge_ids_.clear();
-  path.edges_near(pose.position(), reach, edge_ids_);
+  path.edges_near(pose.position(), std::max(reach, seen), edge_ids_);
   for (const std::uint32_t i : edge_ids_) {
     const Segment& e = path.edges()[i];
-    if (distance_to_segment(pose.position(), e) > reach) continue;
-    near_edges_.push_back({to_body(pose, e.a), to_body(pose, e.b)});
+    const double d = distance_to_segment(pose.position(), e);
+    if (d > std::max(reach, seen)) continue;
+    const Segment body{to_body(pose, e.a), to_body(pose, e.b)};
+    if (d <= reach) near_edges_.push_back(body);
+    if (lane_returns_ && d <= seen) lane_edges_.push_back(body);
   }
 }
 
@@ -146,10 +155,12 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   const GlobalPath& path = *obs.path;
   prepare(path);
 
-  // S_obs: sector minima, then the free length of each reference tentacle.
-  scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
-  update_motion(obs, state.subspan(0, spec_.sectors), state);
+  // S_obs: sector minima (with the lane's edges in view), then the free
+  // length of each reference tentacle.
   collect_near_edges(path, obs.pose);
+  scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
+  add_lane_to_sectors(spec_.laser, wedges_, lane_edges_, state.subspan(0, spec_.sectors));
+  update_motion(obs, state.subspan(0, spec_.sectors), state);
   const TentacleFamily& fam = spec_.tentacles;
   float* free_s = state.data() + spec_.free_length_offset();
   float* free_b = free_s + fam.n;

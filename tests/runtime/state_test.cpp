@@ -48,8 +48,22 @@ TEST(StateSpec, HashIsStableAndSensitive) {
   EXPECT_NE(a.hash(), e.hash());
 }
 
+// The scan of the aisle's walls (the path's edges) from `pose`, ray cast.
+std::vector<float> scan_of_edges(const StateSpec& spec, const GlobalPath& path, const Pose2& pose) {
+  const LaserConfig& l = spec.laser;
+  std::vector<float> r(l.beams, std::numeric_limits<float>::infinity());
+  const Vec2 origin = to_world(pose, l.mount);
+  for (int i = 0; i < l.beams; ++i) {
+    const double a = pose.theta + l.mount_yaw + l.angle(i);
+    for (const Segment& e : path.edges())
+      if (auto t = ray_segment(origin, {std::cos(a), std::sin(a)}, e); t && *t < l.range_max && *t < r[i]) r[i] = static_cast<float>(*t);
+  }
+  return r;
+}
+
 TEST_F(Fixture, EmptyAisleOnThePathCentre) {
   StateBuilder b(spec);
+  b.set_lane_returns(false);
   ASSERT_TRUE(b.build({ranges, Pose2{2, 0, 0}, 0.5, &path, -1}, state).ok());
   for (int i = 0; i < spec.sectors; ++i) EXPECT_EQ(state[i], 1.0f);  // nothing seen
   const int mid = spec.tentacles.middle();
@@ -168,6 +182,36 @@ std::vector<float> scan_of_circle(const StateSpec& spec, const Pose2& pose, Vec2
   return r;
 }
 
+// On lines on the floor (an empty scan) the lane reads as the walled aisle
+// the model trained in: the same sector minima as the walls' own scan, from
+// the centre, off-centre and turned; and walls nearer than the lane stay.
+TEST(LaneReturns, AnEmptyScanWithTheLaneInItReadsAsTheWalledAisle) {
+  const StateSpec spec;
+  const GlobalPath straight = straight_path();
+  const std::vector<Vec2> bend_pts = [] {
+    std::vector<Vec2> p;
+    for (int i = 0; i <= 60; ++i) p.push_back({4.0 * std::sin(i * 0.025), 4.0 - 4.0 * std::cos(i * 0.025)});
+    return p;
+  }();
+  const GlobalPath bend = *GlobalPath::create(bend_pts, 2.0);
+  const std::vector<float> empty(spec.laser.beams, std::numeric_limits<float>::infinity());
+  std::vector<float> lane(spec.size()), walls(spec.size());
+  for (const auto& [path, pose] : {std::pair{&straight, Pose2{2, 0, 0}}, std::pair{&straight, Pose2{5, 0.6, 0.4}},
+                                   std::pair{&straight, Pose2{8, -0.5, -2.5}}, std::pair{&bend, Pose2{1.0, 0.1, 0.3}}}) {
+    StateBuilder with(spec), without(spec);
+    without.set_lane_returns(false);
+    ASSERT_TRUE(with.build({empty, pose, 0.5, path, -1}, lane).ok());
+    ASSERT_TRUE(without.build({scan_of_edges(spec, *path, pose), pose, 0.5, path, -1}, walls).ok());
+    for (int k = 0; k < spec.sectors; ++k) EXPECT_NEAR(lane[k], walls[k], 2e-4) << "sector " << k << " at x " << pose.x;
+    for (int i = spec.sectors; i < spec.size(); ++i) EXPECT_EQ(lane[i], walls[i]) << i;  // the rest of S does not change
+  }
+  // Something nearer than the lane keeps its reading.
+  StateBuilder b(spec);
+  const Pose2 pose{2, 0, 0};
+  ASSERT_TRUE(b.build({scan_of_circle(spec, pose, {3.5, 0.0}, 0.3), pose, 0.5, &straight, -1}, lane).ok());
+  EXPECT_NEAR(lane[spec.sectors / 2] * spec.laser.range_max, 3.5 - 0.3 - 2.3, 0.01);
+}
+
 TEST(StateSpec, Version2AddsMotionAndLeavesVersion1AsItWas) {
   const StateSpec v1, v2 = StateSpec{}.with_version(2);
   EXPECT_EQ(hash_to_hex(v1.hash()), "0x08aa8e8b721d09b4") << "v1 models keep loading";
@@ -182,6 +226,7 @@ TEST(StateBuilderMotion, SomethingClosingInShowsAsANegativeRateAndAGapResetsIt) 
   const StateSpec spec = StateSpec{}.with_version(2);
   const GlobalPath path = straight_path();
   StateBuilder b(spec);
+  b.set_lane_returns(false);  // the lane's edges would hide the person 6 m ahead in the sector's minimum
   std::vector<float> state(spec.size());
   const Pose2 pose{2, 0, 0};  // standing still; a person walks at it at 1 m/s
   auto at = [&](double x, double stamp) {

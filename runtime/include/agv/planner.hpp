@@ -34,6 +34,9 @@ struct PlannerConfig {
   // LaserScans; empty: scans come as the model's own scanner's ranges.
   std::vector<ScannerInfo> scanners;
   UnseenRule unseen = UnseenRule::occupied;  // how model beams no scanner sees are read
+  // The lane's edges written into the scan where nearer than what the laser
+  // saw (agv/lane_returns.hpp): the model trained with walled aisles in view.
+  bool lane_returns = true;
 };
 
 struct DecisionTimings {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "agv/global_path.hpp"
+#include "agv/lane_returns.hpp"
 #include "agv/state_spec.hpp"
 
 namespace agv {
@@ -44,6 +45,9 @@ class StateBuilder {
   double sector_angle(int k) const { return sector_angle_[k]; }  // centre of sector k, body frame [rad]
   // Forgets the previous scan (S_motion and closing speeds start from 0).
   void reset_history() { have_previous_ = false; }
+  // Whether the lane's edges are written into the scan (agv/lane_returns.hpp;
+  // on by default: the model was trained with them in view).
+  void set_lane_returns(bool on) { lane_returns_ = on; }
   // Free lengths of D_s and D_b along any curvature against the last scan
   // and the nearby aisle edges.
   ZoneFreeLengths free_lengths_for(double curvature) const;
@@ -59,7 +63,10 @@ class StateBuilder {
   std::vector<double> sector_angle_, sector_cos_;  // each sector's centre beam direction
   std::vector<BeamReading> reading_;        // per beam, in the last scan
   std::vector<float> xs_, ys_;
-  std::vector<Segment> near_edges_;         // body frame
+  std::vector<Segment> near_edges_;         // body frame, within a zone's reach
+  std::vector<Segment> lane_edges_;         // body frame, within the laser's range
+  std::vector<SectorWedge> wedges_;         // each sector's field of view
+  bool lane_returns_ = true;
   std::vector<std::uint32_t> edge_ids_;     // GlobalPath::edges_near's answer
   PathProjection projection_;
   // History for S_motion and the closing speeds (fixed size: no allocation).
