@@ -9,6 +9,7 @@ add_library(agv_runtime
   src/global_path.cpp
   src/state_spec.cpp
   src/lane_returns.cpp
+  src/recovery.cpp
   src/state_builder.cpp
   src/scan_resampler.cpp
   src/action.cpp

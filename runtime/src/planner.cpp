@@ -39,6 +39,7 @@ const char* to_string(DecisionReason r) {
     case DecisionReason::off_path: return "off_path";
     case DecisionReason::shield_stop: return "shield_stop";
     case DecisionReason::policy_stop: return "policy_stop";
+    case DecisionReason::recovery: return "recovery";
     case DecisionReason::driving: return "driving";
   }
   return "unknown";
@@ -115,6 +116,14 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   d.speed = s.speed;
   d.shield_intervened = s.intervened;
   d.reason = d.action.stop ? DecisionReason::policy_stop : s.speed == 0.0 ? DecisionReason::shield_stop : DecisionReason::driving;
+  // Standing with nothing moving towards it for long: recovery drives on.
+  const bool standing = d.reason != DecisionReason::driving && !s.closing;
+  const float* ego = state_.data() + cfg_.spec.ego_offset();
+  const Vec2 target{ego[6] * cfg_.spec.lookahead, ego[7] * cfg_.spec.lookahead};
+  if (const auto move = recovery_.step(cfg_.recovery, cfg_.shield, standing, stamp, builder_, d.action.family, target)) {
+    d.tentacle = move->k, d.curvature = move->curvature, d.speed = move->speed;
+    d.reason = DecisionReason::recovery;
+  }
   // The path says where to go only near it and before its end.
   const PathProjection& p = builder_.projection();
   if (std::abs(p.lateral) > cfg_.max_off_path) d.reason = DecisionReason::off_path, d.speed = 0.0;

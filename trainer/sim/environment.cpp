@@ -104,11 +104,13 @@ void Environment::gather_geometry() {
 void Environment::move_others() {
   const double t = cfg_.dt * static_cast<double>(steps_ + 1);  // the time this step ends at
   for (MovingCircle& m : obstacles_) {
+    const Vec2 before = m.circle.center;
     if (m.motion.waypoints.empty()) {
       if (t > m.motion.start_time) m.circle.center = m.circle.center + cfg_.dt * m.motion.velocity;
     } else {
-      m.circle.center = m.motion.position_at(m.start, t);
+      m.circle.center = m.motion.position_at(m.start, t - m.waited);
     }
+    if (m.motion.yields && near_an_agv(m.circle)) m.circle.center = before, m.waited += cfg_.dt;
   }
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     OtherAgv& a = agvs_[i];
@@ -129,6 +131,14 @@ void Environment::move_others() {
     a.pose = drive_arc(a.pose, curvature, a.speed * cfg_.dt);
     a.speed_now = a.speed;
   }
+}
+
+bool Environment::near_an_agv(const Circle& c) const {
+  const Circle wider{c.center, c.radius + 0.1};
+  if (overlaps(cfg_.body, pose_, wider)) return true;
+  for (const OtherAgv& a : agvs_)
+    if (overlaps(cfg_.body, a.pose, wider)) return true;
+  return false;
 }
 
 void Environment::set_driver(std::size_t i, std::shared_ptr<AgentDriver> driver) {

@@ -68,6 +68,7 @@ struct MovingCircle {
   Circle circle;
   ObstacleMotion motion;
   Vec2 start;  // where it was at the episode's start
+  double waited = 0.0;  // [s] a yielding mover stood for an AGV: its motion runs this much later
 };
 
 // Another AGV: blind (pure pursuit along its path) unless it has a driver.
@@ -128,6 +129,7 @@ class Environment {
  private:
   Environment(const EnvConfig& cfg, GlobalPath path) : cfg_(cfg), path_(std::move(path)), scanner_(cfg.laser, cfg.range_noise) {}
   void move_others();
+  bool near_an_agv(const Circle& c) const;
   DriveCommand drive_agent(std::size_t i);
   void record_agent_contacts();
   void gather_geometry();

@@ -152,6 +152,7 @@ Result<Scenario> random_map_scenario(std::shared_ptr<const maps::MapWorld> world
       person.position = c + (side * offset) * n;
       person.motion.waypoints = {c - (side * offset) * n};
       person.motion.speed = rng.uniform(0.8, 1.3);
+      person.motion.yields = true;
       person.motion.start_time = std::max(0.0, s / 0.5 - offset / person.motion.speed + rng.uniform(-2.0, 2.0));
       sc.obstacles.push_back(person);
     }

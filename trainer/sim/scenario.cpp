@@ -96,6 +96,9 @@ ObstacleMotion motion(const YAML::Node& o, const std::string& k) {
     fail(o["speed"] ? o["speed"] : o["loop"], k + (o["speed"] ? ".speed" : ".loop"), "goes with a path");
   }
   if (o["start_time"]) m.start_time = bounded(number(o["start_time"], k + ".start_time"), o["start_time"], k + ".start_time", 0.0, kMaxStartTime);
+  if (const YAML::Node y = o["yields"]) {
+    if (!y.IsScalar() || !YAML::convert<bool>::decode(y, m.yields)) fail(y, k + ".yields", "expected true or false");
+  }
   if (const YAML::Node l = o["loop"]) {
     if (!l.IsScalar() || !YAML::convert<bool>::decode(l, m.loop)) fail(l, k + ".loop", "expected true or false");
   }
@@ -172,7 +175,7 @@ Scenario parse(const YAML::Node& root) {
     if (obs.size() > kMaxObstacles) fail(obs, "obstacles", std::to_string(obs.size()) + " exceed the limit of " + std::to_string(kMaxObstacles));
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const std::string k = "obstacles[" + std::to_string(i) + "]";
-      require_map(obs[i], k, {"x", "y", "r", "vx", "vy", "path", "speed", "start_time", "loop"});
+      require_map(obs[i], k, {"x", "y", "r", "vx", "vy", "path", "speed", "start_time", "loop", "yields"});
       ObstacleSpec o;
       o.position = {coordinate(obs[i], "x", k + ".x"), coordinate(obs[i], "y", k + ".y")};
       o.radius = bounded(positive(obs[i], "r", k + ".r"), obs[i]["r"], k + ".r", 0.0, kMaxObstacleRadius);

@@ -16,6 +16,7 @@
 #include "agv/global_path.hpp"
 #include "agv/model_self_test.hpp"
 #include "agv/onnx_model.hpp"
+#include "agv/recovery.hpp"
 #include "agv/safety_shield.hpp"
 #include "agv/scan_resampler.hpp"
 #include "agv/state_builder.hpp"
@@ -37,6 +38,7 @@ struct PlannerConfig {
   // The lane's edges written into the scan where nearer than what the laser
   // saw (agv/lane_returns.hpp): the model trained with walled aisles in view.
   bool lane_returns = true;
+  RecoveryConfig recovery;  // drive on when the AGV stands with a clear way (agv/recovery.hpp)
 };
 
 struct DecisionTimings {
@@ -50,6 +52,7 @@ enum class DecisionReason {
   off_path,     // farther than max_off_path from the path: stop
   shield_stop,  // the shield found nothing safe, or something closing in: stop
   policy_stop,  // the actor chose to stop
+  recovery,     // the AGV stood for recovery.stuck_after with a clear way: on the clear tentacle nearest the target
   driving,      // on the actor's tentacle, or the shield's nearest safe one (shield_intervened)
 };
 const char* to_string(DecisionReason r);
@@ -114,6 +117,7 @@ class Planner {
   std::optional<ScanResampler> resampler_;
   std::vector<float> model_scan_;  // the resampled scan
   std::vector<std::string> unseen_sectors_;
+  Recovery recovery_;
   double last_speed_ = 0.0;
 };
 

@@ -1,0 +1,47 @@
+#pragma once
+// Recovery (after Nav2's recovery behaviours and progress checker): when the
+// AGV has stood for `stuck_after` seconds although nothing moves towards it
+// (the policy chose to stop, or the shield stopped it for something that
+// stands), it drives on for up to `drive_time` seconds on the tentacle whose
+// collision zone D_s is clear along its whole length (else for the shield's
+// braking distance) and whose end lies nearest p_target, at `speed`; as soon
+// as the policy drives by itself (or something closes in, or nothing is
+// clear), control is the policy's again.
+//
+// A learned policy can stop in front of an obstacle with a way round it
+// clear, and stand there for good: on a vehicle that is a blocked aisle.
+// Recovery commands meet the shield's own standard for free D_s.
+#include <optional>
+
+#include "agv/safety_shield.hpp"
+#include "agv/state_builder.hpp"
+#include "agv/tentacles.hpp"
+
+namespace agv {
+
+struct RecoveryConfig {
+  bool enabled = true;
+  double stuck_after = 2.0;  // [s] standing with a clear way before recovering
+  double drive_time = 2.0;   // [s] of recovery, at most, before the policy has its turn again
+  double speed = 0.3;        // [m/s]
+};
+
+struct RecoveryMove {
+  int k = 0;  // of the family
+  double curvature = 0.0;
+  double speed = 0.0;
+};
+
+class Recovery {
+ public:
+  // Once per decision, with the scan's stamp [s] and whether the AGV stands
+  // for no moving reason. A move when it is time to recover.
+  std::optional<RecoveryMove> step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, double stamp,
+                                   const StateBuilder& builder, const TentacleFamily& family, Vec2 target);
+  void reset() { standing_since_ = recovering_until_ = -1.0; }
+
+ private:
+  double standing_since_ = -1.0, recovering_until_ = -1.0;
+};
+
+}  // namespace agv

@@ -1,0 +1,60 @@
+#include "agv/recovery.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace agv {
+namespace {
+
+// End of the arc of `curvature` and `length` from o along x (body frame).
+Vec2 arc_end(double curvature, double length) {
+  if (std::abs(curvature) < 1e-9) return {length, 0.0};
+  const double a = curvature * length;
+  return {std::sin(a) / curvature, (1.0 - std::cos(a)) / curvature};
+}
+
+// The tentacle whose D_s ends nearest `target`, of those whose D_s is clear
+// along its whole length, else of those clear for the braking distance.
+std::optional<RecoveryMove> best_clear(const RecoveryConfig& cfg, double braking, const StateBuilder& builder,
+                                       const TentacleFamily& family, Vec2 target) {
+  const double length = builder.spec().zones.collision.length;
+  for (const double needed : {length, std::min(length, braking)}) {
+    std::optional<RecoveryMove> best;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < family.n; ++k) {
+      const double c = family.curvature(k);
+      if (builder.free_lengths_for(c).collision < needed) continue;
+      const double d = norm(arc_end(c, std::min(length, norm(target))) - target);
+      if (d < best_d) best_d = d, best = RecoveryMove{k, c, cfg.speed};
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<RecoveryMove> Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, double stamp,
+                                           const StateBuilder& builder, const TentacleFamily& family, Vec2 target) {
+  const double braking = shield.braking_distance(cfg.speed);
+  if (!cfg.enabled || !standing) {
+    reset();  // the policy drives (or waits for something moving): its turn
+    return std::nullopt;
+  }
+  if (recovering_until_ >= 0.0 && stamp < recovering_until_) {
+    auto move = best_clear(cfg, braking, builder, family, target);
+    if (!move) reset();
+    return move;
+  }
+  if (recovering_until_ >= 0.0 || standing_since_ < 0.0) {  // a recovery ended, or the AGV just stopped
+    recovering_until_ = -1.0;
+    standing_since_ = stamp;
+  }
+  if (stamp - standing_since_ < cfg.stuck_after) return std::nullopt;
+  auto move = best_clear(cfg, braking, builder, family, target);
+  standing_since_ = -1.0;
+  recovering_until_ = move ? stamp + cfg.drive_time : -1.0;
+  return move;
+}
+
+}  // namespace agv
