@@ -6,9 +6,6 @@
 
 namespace agv {
 
-namespace {
-
-// Time to contact of the most urgent return ahead that moves towards the AGV.
 bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed) {
   const auto closing = builder.sector_closing();
   const auto range = builder.sector_range();
@@ -20,8 +17,6 @@ bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& builder, d
   }
   return false;
 }
-
-}  // namespace
 
 ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action) {
   ShieldResult r{false, false, action.k, action.curvature, action.speed};

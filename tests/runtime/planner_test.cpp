@@ -4,6 +4,7 @@
 #include <onnx/onnx_pb.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "agv/model_contract.hpp"
@@ -271,6 +272,46 @@ TEST(Planner, DecisionsSayWhyTheyDriveOrStop) {
   const std::vector<float> short_scan(3, 1.0f);
   EXPECT_EQ(planner.decide(short_scan, {2, 0, 0}, path).reason, DecisionReason::bad_input);
   EXPECT_STREQ(to_string(DecisionReason::arrived), "arrived");
+}
+
+// A policy that stands for good with its way clear is overruled after
+// recovery.stuck_after seconds, on a clear tentacle, for drive_time; never
+// with nothing clear, never towards something closing in, never when off.
+TEST(Planner, RecoveryDrivesOnWhenThePolicyStandsWithAClearWay) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  std::vector<float> stop = straight_ahead(cfg);
+  stop.back() = 1.0f;
+  // Decisions every 0.1 s for `seconds`, the scene at step i from `scene(i)`.
+  auto run = [&](const PlannerConfig& c, const std::function<std::vector<Circle>(int)>& scene, double seconds) {
+    auto planner = std::move(Planner::create(compile(constant_actor(c, stop)), c)).value();
+    std::vector<Decision> out;
+    const Pose2 pose{2, 0, 0};  // a vehicle that does not move (the scene is what matters)
+    for (int i = 0; 0.1 * i <= seconds + 1e-9; ++i)
+      out.push_back(planner.decide(scan_of(c, pose, scene(i)), pose, path, 0.0, -1.0, 100.0 + 0.1 * i));
+    return out;
+  };
+  const auto empty = [](int) { return std::vector<Circle>{}; };
+  const std::vector<Decision> clear = run(cfg, empty, 6.5);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(clear[i].reason, DecisionReason::policy_stop) << i;
+  for (int i = 20; i < 40; ++i) {
+    EXPECT_EQ(clear[i].reason, DecisionReason::recovery) << i;
+    EXPECT_DOUBLE_EQ(clear[i].speed, cfg.recovery.speed);
+    EXPECT_EQ(clear[i].tentacle, 7) << "straight on, towards p_target";
+  }
+  EXPECT_EQ(clear[41].reason, DecisionReason::policy_stop) << "the policy's turn again";
+  EXPECT_EQ(clear[61].reason, DecisionReason::recovery) << "and recovery after another stuck_after";
+  // Off: the policy's stop stands.
+  PlannerConfig off = cfg;
+  off.recovery.enabled = false;
+  for (const Decision& d : run(off, empty, 3.0)) EXPECT_EQ(d.reason, DecisionReason::policy_stop);
+  // A wall of obstacles across the aisle just ahead: nothing is clear, it stands.
+  const auto wall = [](int) { return std::vector<Circle>{{{2.55, -0.6}, 0.3}, {{2.55, 0.0}, 0.3}, {{2.55, 0.6}, 0.3}}; };
+  for (const Decision& d : run(cfg, wall, 3.0)) EXPECT_EQ(d.speed, 0.0);
+  // A person walking at the AGV at 1.1 m/s, 2.2 m off when recovery would
+  // start: waited for, not driven at.
+  const auto person = [](int i) { return std::vector<Circle>{{{6.0 - 0.11 * i, 0.0}, 0.3}}; };
+  for (const Decision& d : run(cfg, person, 2.5)) EXPECT_NE(d.reason, DecisionReason::recovery);
 }
 
 }  // namespace

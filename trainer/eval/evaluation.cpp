@@ -154,7 +154,8 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
     if (!model) return Status{StatusCode::invalid_argument, name + " needs a model"};
     PlannerConfig pc;
     pc.spec = spec;
-    pc.shield.enabled = name == "drl+shield";
+    // drl judges the policy itself; drl+shield drives as a vehicle does (shield and recovery).
+    pc.shield.enabled = pc.recovery.enabled = name == "drl+shield";
     if (auto check = Planner::create(model, pc); !check.ok()) return check.status();
     return PolicyFactory([model, pc]() -> Result<std::unique_ptr<policies::Policy>> {
       auto planner = Planner::create(model, pc);

@@ -41,6 +41,10 @@ struct ShieldResult {
   double speed = 0.0;      // 0 when it stops
 };
 
+// Whether a return ahead moves towards the AGV (driving at `speed`) with less
+// than cfg.time_to_contact seconds to go: the motion-aware check.
+bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed);
+
 // `builder` holds the last scan and nearby edges (StateBuilder::build ran).
 ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action);
 
