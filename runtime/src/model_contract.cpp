@@ -60,6 +60,40 @@ Result<std::string> required_metadata(const CompiledModel& m, const char* key) {
   return it->second;
 }
 
+// "key=value;" fields of a describe() text, in order.
+std::vector<std::pair<std::string, std::string>> spec_fields(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> fields;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    const std::string field = text.substr(at, end - at);
+    const std::size_t eq = field.find('=');
+    if (eq != std::string::npos) fields.emplace_back(field.substr(0, eq), field.substr(eq + 1));
+    at = end + 1;
+  }
+  return fields;
+}
+
+// The fields in which the model's spec text and this vehicle's differ:
+// "laser.beams 360 (vehicle 541), sectors 12 (vehicle 16)".
+std::string spec_differences(const std::string& model_text, const std::string& ours) {
+  const auto theirs = spec_fields(model_text), mine = spec_fields(ours);
+  auto find = [](const auto& fields, const std::string& key) -> const std::string* {
+    for (const auto& [k, v] : fields)
+      if (k == key) return &v;
+    return nullptr;
+  };
+  std::string out;
+  auto add = [&](const std::string& key, const std::string* a, const std::string* b) {
+    out += (out.empty() ? "" : ", ") + key + " " + (a ? *a : "absent") + " (vehicle " + (b ? *b : "absent") + ")";
+  };
+  for (const auto& [k, v] : theirs)
+    if (const std::string* m = find(mine, k); !m || *m != v) add(k, &v, m);
+  for (const auto& [k, v] : mine)
+    if (!find(theirs, k)) add(k, nullptr, &v);
+  return out;
+}
+
 Status check_model_contract(const CompiledModel& model, const StateSpec& spec, const ActionDecodeConfig& action) {
   if (model.inputs().size() != 1 || model.outputs().size() != 1)
     return {StatusCode::mismatch, "an actor has one input and one output"};
@@ -78,8 +112,13 @@ Status check_model_contract(const CompiledModel& model, const StateSpec& spec, c
   for (const auto& c : checks) {
     auto theirs = required_metadata(model, c.key);
     if (!theirs.ok()) return theirs.status();
-    if (*theirs != c.ours)
-      return {StatusCode::mismatch, std::string("model ") + c.key + " '" + *theirs + "' differs from this vehicle's '" + c.ours + "'"};
+    if (*theirs == c.ours) continue;
+    std::string message = std::string("model ") + c.key + " '" + *theirs + "' differs from this vehicle's '" + c.ours + "'";
+    // The model carries its spec's text: name the fields, not only the hashes.
+    const auto text = model.metadata().find(metadata_keys::state_spec);
+    if (c.key == std::string(metadata_keys::state_spec_hash) && text != model.metadata().end())
+      if (const std::string fields = spec_differences(text->second, spec.describe()); !fields.empty()) message += ": " + fields;
+    return {StatusCode::mismatch, message};
   }
   return Status::Ok();
 }

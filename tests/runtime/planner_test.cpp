@@ -196,6 +196,14 @@ TEST(Planner, RefusesModelsThatDoNotMatch) {
   PlannerConfig other = cfg;
   other.spec.sectors = 16;
   EXPECT_FALSE(Planner::create(compile(a), other).ok());
+  // Of the same size: the refusal names the fields that differ (from the spec text the model carries).
+  PlannerConfig longer = cfg;
+  longer.spec.laser.range_max = 10.0;
+  longer.spec.laser.mount.x = 0.4;
+  auto named = Planner::create(compile(a), longer);
+  ASSERT_FALSE(named.ok());
+  EXPECT_NE(named.status().message().find(": laser.range_max 8 (vehicle 10), laser.mount_x 0.3 (vehicle 0.4)"), std::string::npos)
+      << named.status().message();
   // A plain MLP without the contract.
   exporter::MlpModel plain;
   plain.layers = a.layers;
