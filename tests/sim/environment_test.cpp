@@ -214,3 +214,41 @@ TEST(Environment, SeededEpisodesRepeatExactly) {
 
 }  // namespace
 }  // namespace agv::sim
+
+namespace agv::sim {
+namespace {
+
+// A person walking across the aisle through a standing AGV: a blind walker
+// walks into it (not the AGV's fault), a yielding one waits beside it and
+// goes on when the AGV has gone.
+TEST(Environment, AYieldingPersonWaitsForTheAgvABlindOneWalksIntoIt) {
+  auto scene = [](bool yields) {
+    Scenario s = straight_aisle();
+    ObstacleSpec person;
+    person.position = {2.0, 1.5};
+    person.radius = 0.3;
+    person.motion.waypoints = {{2.0, -1.5}};
+    person.motion.speed = 1.0;
+    person.motion.yields = yields;
+    s.obstacles.push_back(person);
+    s.path = {Vec2{-2, 0}, Vec2{12, 0}};
+    s.start = {2.0, 0.0, 0.0};
+    return *Environment::create(s, {});
+  };
+  Environment blind = scene(false);
+  for (int i = 0; i < 40 && blind.outcome() == Outcome::running; ++i) blind.step(0.0, 0.0);
+  ASSERT_EQ(blind.outcome(), Outcome::collision);
+  EXPECT_FALSE(blind.contact()->ego_at_fault);
+
+  Environment yielding = scene(true);
+  for (int i = 0; i < 40; ++i) yielding.step(0.0, 0.0);  // the AGV stands 4 s
+  EXPECT_EQ(yielding.outcome(), Outcome::running);
+  const Vec2 waiting = yielding.obstacles()[0].circle.center;
+  EXPECT_GT(waiting.y, 0.2 + 0.3);  // beside the body (half width 0.2), not in it
+  for (int i = 0; i < 30; ++i) yielding.step(0.0, 0.5);  // the AGV drives on 1.5 m
+  EXPECT_NE(yielding.outcome(), Outcome::collision);
+  EXPECT_LT(yielding.obstacles()[0].circle.center.y, waiting.y - 0.5) << "it walks on once the way is free";
+}
+
+}  // namespace
+}  // namespace agv::sim

@@ -18,6 +18,9 @@ env:
   same_way_probability: 0.0  # chance that an other AGV drives ahead the same way instead of oncoming
   crossing_probability: 0.0  # chance of a person crossing the aisle ahead (0.8-1.3 m/s)
   cart_probability: 0.0      # chance of a slow cart ahead, along the aisle
+  # maps: [warehouse.yaml]   # optional: Nav2 map_server files (relative to this file): scenes are random routes on
+                             # them (A*, 8-25 m, obstacles_min..max obstacles, crossing_probability people) instead
+                             # of aisles; in a mixture entry, `maps: []` turns them off for that kind
   # mixture:                 # optional: kinds of scenes, each episode drawing one by weight; an entry sets
   #   - {weight: 2}          # only the scene keys above that differ from these (at most 16 kinds)
   #   - {weight: 1, moving_probability: 0.5, crossing_probability: 0.5}
