@@ -17,6 +17,7 @@ add_library(agv_runtime
   src/onnx_model.cpp
   src/onnx_session.cpp
   src/onnx_engine/graph_builder.cpp
+  src/onnx_engine/matvec.cpp
   src/onnx_engine/ops/activation.cpp
   src/onnx_engine/ops/gemm.cpp
   src/onnx_engine/ops/matmul.cpp

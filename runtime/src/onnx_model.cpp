@@ -12,8 +12,11 @@
 
 #include "agv/fnv1a.hpp"
 #include "onnx_engine/graph_builder.hpp"
+#include "onnx_engine/matvec.hpp"
 
 namespace agv {
+
+bool kernels_available(const std::string& name) { return onnx_rt::matvec_isa(name).ok(); }
 
 std::int64_t TensorInfo::size() const {
   std::int64_t n = 1;
@@ -141,7 +144,7 @@ Result<std::unique_ptr<Plan>, ModelError> compile(const onnx::ModelProto& model,
       if (!id) return fail(StatusCode::invalid_argument, "graph output '" + out.name() + "'", "is never produced");
       AGV_RETURN_IF_ERROR(check_declared_shape(out, plan->values[*id].shape));
       plan->output_ids.push_back(*id);
-      plan->outputs.push_back({out.name(), plan->values[*id].shape});
+      plan->outputs.push_back({out.name(), plan->values[*id].shape, {}});
     }
     if (plan->outputs.empty()) return fail(StatusCode::invalid_argument, "graph", "has no outputs");
     return Status::Ok();

@@ -70,6 +70,43 @@ TEST(OnnxModel, ExportedMlpRunsLikeTheReference) {
   }
 }
 
+// Every kernel set this CPU has gives the reference's result for layer sizes
+// around its vector widths and register tiles (tails of 1..15 rows, blocks of
+// 64 and 128, narrow outputs as dot products), and allocates nothing.
+TEST(OnnxModel, EveryKernelSetRunsLikeTheReference) {
+  const std::vector<std::vector<int>> shapes = {{48, 128, 128, 4}, {7, 1, 3}, {16, 17, 15, 2}, {33, 64, 65, 5},
+                                                {100, 129, 200, 16}, {5, 257, 31, 1}, {64, 256, 256, 4}};
+  int tried = 0;
+  for (const char* kernels : {"auto", "avx512", "avx2", "portable"}) {
+    if (!kernels_available(kernels)) continue;
+    ++tried;
+    LoadOptions opts;
+    opts.kernels = kernels;
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+      const auto m = random_mlp(shapes[i], static_cast<std::uint32_t>(10 + i));
+      auto model = CompiledModel::load_bytes(as_bytes(*exporter::mlp_to_onnx(m)), opts);
+      ASSERT_TRUE(model.ok()) << kernels << ": " << model.status().to_string();
+      Session session(*model);
+      std::mt19937 gen(static_cast<std::uint32_t>(i));
+      std::uniform_real_distribution<float> u(-1, 1);
+      const int in = shapes[i].front(), out = shapes[i].back();
+      Eigen::VectorXf x = Eigen::VectorXf::NullaryExpr(in, [&] { return u(gen); });
+      std::vector<float> y(static_cast<std::size_t>(out));
+      const std::size_t before = testing::allocations();
+      ASSERT_TRUE(session.run(std::span<const float>(x.data(), static_cast<std::size_t>(in)), y).ok());
+      EXPECT_EQ(testing::allocations() - before, 0u) << kernels;
+      const Eigen::VectorXf ref = reference_forward(m, x);
+      for (int j = 0; j < out; ++j) EXPECT_NEAR(y[static_cast<std::size_t>(j)], ref(j), 1e-4) << kernels << " shape " << i << " output " << j;
+    }
+  }
+  EXPECT_GE(tried, 2);  // auto and portable run everywhere
+  LoadOptions bad;
+  bad.kernels = "sse9";
+  auto refused = CompiledModel::load_bytes(as_bytes(*exporter::mlp_to_onnx(random_mlp({4, 4}, 1))), bad);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("expected auto, avx512, avx2 or portable"), std::string::npos) << refused.status().message();
+}
+
 TEST(OnnxModel, RunAllocatesNothing) {
   auto model = CompiledModel::load_bytes(as_bytes(*exporter::mlp_to_onnx(random_mlp({64, 256, 256, 4}, 3))));
   ASSERT_TRUE(model.ok());

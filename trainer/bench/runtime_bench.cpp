@@ -40,12 +40,14 @@ std::shared_ptr<const CompiledModel> compile(const std::string& bytes, const Loa
 
 // One run of `batch` states (a model exported with a named batch dimension,
 // bound at load): p50_us is per run; per_state_us divides it by the batch.
-void BM_Forward(benchmark::State& state, std::vector<int> sizes, int batch) {
+// `kernels`: LoadOptions::kernels ("auto": what a vehicle gets).
+void BM_Forward(benchmark::State& state, std::vector<int> sizes, int batch, std::string kernels) {
   exporter::MlpModel m;
   m.layers = random_layers(sizes, 1);
   m.batch_dim = batch > 1 ? "N" : "";
   LoadOptions opts;
   opts.dims = {{"N", batch}};
+  opts.kernels = kernels;
   Session session(compile(*exporter::mlp_to_onnx(m), opts));
   std::vector<float> x(static_cast<std::size_t>(batch * sizes.front()), 0.25f), y(static_cast<std::size_t>(batch * sizes.back()));
   measure_latency(state, [&] {
@@ -130,10 +132,15 @@ void BM_Decide(benchmark::State& state, Route route) {
 void register_runtime_benchmarks() {
   for (const std::vector<int>& s : {std::vector<int>{48, 64, 64, 4}, {48, 128, 128, 4}, {64, 256, 256, 4}}) {
     const std::string shape = std::to_string(s[0]) + "-" + std::to_string(s[1]) + "-" + std::to_string(s[2]) + "-" + std::to_string(s[3]);
-    benchmark::RegisterBenchmark(("forward/" + shape).c_str(), BM_Forward, s, 1);
+    benchmark::RegisterBenchmark(("forward/" + shape).c_str(), BM_Forward, s, 1, "auto");
     benchmark::RegisterBenchmark(("eigen_baseline/" + shape).c_str(), BM_EigenBaseline, s);
   }
-  benchmark::RegisterBenchmark("forward/batch32/48-128-128-4", BM_Forward, std::vector<int>{48, 128, 128, 4}, 32);
+  // Each kernel set this CPU has, by name (a vehicle gets "auto", the first that runs).
+  for (const char* kernels : {"avx512", "avx2", "portable"})
+    if (kernels_available(kernels))
+      benchmark::RegisterBenchmark((std::string("forward/48-128-128-4/") + kernels).c_str(), BM_Forward,
+                                   std::vector<int>{48, 128, 128, 4}, 1, kernels);
+  benchmark::RegisterBenchmark("forward/batch32/48-128-128-4", BM_Forward, std::vector<int>{48, 128, 128, 4}, 32, "auto");
   benchmark::RegisterBenchmark("decide/360", BM_Decide, Route::straight);
   benchmark::RegisterBenchmark("decide/360/turn", BM_Decide, Route::turn);
   benchmark::RegisterBenchmark("decide/360/long-route", BM_Decide, Route::long_route);

@@ -43,7 +43,14 @@ struct LoadOptions {
   // `symbolic_dim`. A model bound to a batch of N runs N states per run().
   std::map<std::string, std::int64_t> dims;
   std::int64_t symbolic_dim = 1;
+  // The kernels of a dense layer at batch 1 (the actor's case): "auto" (the
+  // best this CPU runs: avx512, else avx2, else portable), or one of those
+  // by name (refused when the CPU lacks it): for benchmarks and tests.
+  std::string kernels = "auto";
 };
+
+// Whether LoadOptions::kernels = `name` runs on this CPU ("auto" always does).
+bool kernels_available(const std::string& name);
 
 class CompiledModel;
 // A loaded model, or why it was refused (ModelFault::invalid_model or

@@ -45,6 +45,7 @@ class NodeCompiler {
       : graph_(graph), node_(node), where_(std::move(where)) {}
 
   const onnx::NodeProto& node() const { return node_; }
+  const LoadOptions& options() const { return graph_.options(); }
   const std::string& where() const { return where_; }
   Status fail(StatusCode code, const std::string& what) const { return onnx_rt::fail(code, where_, what); }
 

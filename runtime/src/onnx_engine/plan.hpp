@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "agv/onnx_model.hpp"
+#include "onnx_engine/matvec.hpp"
 
 namespace agv::onnx_rt {
 
@@ -49,6 +50,8 @@ struct GemmParams {
   Eigen::MatrixXf W;                   // N x K
   Eigen::VectorXf b;                   // N (empty: no C)
   ActivationParams fused;              // applied to Y (folded form only)
+  bool use_matvec = false;             // folded at batch 1: the CPU's kernel (matvec.hpp)
+  PackedMatVec matvec;
   std::int64_t c_row_stride = 0, c_col_stride = 0;  // general form: C broadcast
 };
 

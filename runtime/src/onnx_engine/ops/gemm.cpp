@@ -13,6 +13,10 @@ using ConstColMatrix = Eigen::Map<const Eigen::MatrixXf>;
 // written for the transposes, Y^T = op(B)^T op(A)^T.
 void run_folded(const GemmParams& p, const float* A, float* Y) {
   ColMatrix Yt(Y, p.N, p.M);
+  if (p.use_matvec) {
+    p.matvec.run(A, Y);
+    return apply_activation(p.fused, Eigen::Map<Eigen::ArrayXf>(Y, p.N));
+  }
   if (p.M == 1) {  // the actor's case: a matrix-vector product, typed as one
     Eigen::Map<Eigen::VectorXf> y(Y, p.N);
     y.noalias() = p.W * Eigen::Map<const Eigen::VectorXf>(A, p.K);
@@ -90,6 +94,11 @@ Status compile_gemm(const NodeCompiler& c) {
       for (std::int64_t n = 0; n < p.N; ++n) p.b(n) = p.beta * C[n * p.c_col_stride];
     }
     p.folded = true;
+    if (p.M == 1) {  // one state per run: the packed kernel of this CPU
+      AGV_ASSIGN_OR_RETURN(const MatVecIsa isa, matvec_isa(c.options().kernels));
+      p.matvec = pack_matvec(p.W, p.b, isa);
+      p.use_matvec = true;
+    }
   }
   const Shape out{p.M, p.N};
   return c.finish(run_gemm, std::move(p), {a, b, bias}, out);
