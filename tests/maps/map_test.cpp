@@ -187,7 +187,9 @@ TEST(GridPlanner, RoutesAroundWallsKeepingClearanceOrSaysWhyNot) {
   for (std::size_t i = 0; i < route->size(); ++i) {
     top = std::max(top, (*route)[i].y);
     if (i > 0) length += norm((*route)[i] - (*route)[i - 1]);
-    if (i > 0 && i + 1 < route->size()) EXPECT_GE((*world)->clearance((*route)[i]), 0.4 - 0.08) << i;
+    if (i > 0 && i + 1 < route->size()) {
+      EXPECT_GE((*world)->clearance((*route)[i]), 0.4 - 0.08) << i;
+    }
   }
   EXPECT_GT(top, 3.0 - 2.0 - 0.5 + 1.5);  // over the wall's end at y = 2.5
   EXPECT_LT(length, 20.0);
@@ -293,7 +295,9 @@ TEST(MapRoute, RandomScenesAreSeededAndLeaveRoomBesideEveryObstacle) {
     auto env = sim::Environment::create(*sc, {});
     ASSERT_TRUE(env.ok()) << seed << ": " << env.status().to_string();
     for (const sim::MovingCircle& o : env->obstacles())
-      if (!o.motion.moves()) EXPECT_GE((*world)->clearance(o.circle.center), o.circle.radius) << seed;
+      if (!o.motion.moves()) {
+        EXPECT_GE((*world)->clearance(o.circle.center), o.circle.radius) << seed;
+      }
   }
 }
 

@@ -26,10 +26,15 @@ struct Coarse {
   }
 };
 
+// At most this many planning cells: a map of a whole site is planned on a
+// coarser grid rather than with gigabytes of search state.
+constexpr double kMaxPlanningCells = 16e6;
+
 Coarse coarse_grid(const MapWorld& world, double cell) {
   const OccupancyMap& map = world.map();
   Coarse g;
-  g.cell = std::max(cell, map.resolution());
+  const double area = map.width() * map.resolution() * map.height() * map.resolution();
+  g.cell = std::max({cell, map.resolution(), std::sqrt(area / kMaxPlanningCells)});
   g.origin = map.origin();
   g.nx = std::max(1, static_cast<int>(std::floor(map.width() * map.resolution() / g.cell)));
   g.ny = std::max(1, static_cast<int>(std::floor(map.height() * map.resolution() / g.cell)));
@@ -40,9 +45,16 @@ Coarse coarse_grid(const MapWorld& world, double cell) {
   return g;
 }
 
-std::string where(Vec2 p) { return "(" + config::plain(p.x) + ", " + config::plain(p.y) + ")"; }
-
 }  // namespace
+
+std::string point_text(Vec2 p) {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) of "(" + std::string.
+  std::string text = "(";
+  text += config::plain(std::round(p.x * 100) / 100);
+  text += ", ";
+  text += config::plain(std::round(p.y * 100) / 100);
+  return text += ")";
+}
 
 Status GridPlannerConfig::validate() const {
   if (!(cell > 0.0 && cell <= 2.0) || !(robot_radius >= 0.0) || !(preferred_clearance > 0.0) || !(clearance_weight >= 0.0))
@@ -55,10 +67,10 @@ Result<std::vector<Vec2>> plan_grid_path(const MapWorld& world, Vec2 from, Vec2 
   const Coarse g = coarse_grid(world, cfg.cell);
   auto check_end = [&](Vec2 p, const char* name) -> Status {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || g.index_of(p) < 0)
-      return {StatusCode::invalid_argument, std::string(name) + " " + where(p) + " lies outside the map"};
+      return {StatusCode::invalid_argument, std::string(name) + " " + point_text(p) + " lies outside the map"};
     const double c = world.clearance(p);
     if (c < cfg.robot_radius)
-      return {StatusCode::invalid_argument, std::string(name) + " " + where(p) + " is " + config::plain(std::round(c * 100) / 100) +
+      return {StatusCode::invalid_argument, std::string(name) + " " + point_text(p) + " is " + config::plain(std::round(c * 100) / 100) +
                                                 " m from the nearest wall or unknown cell; the AGV needs " + config::plain(cfg.robot_radius) + " m"};
     return {};
   };
@@ -104,7 +116,7 @@ Result<std::vector<Vec2>> plan_grid_path(const MapWorld& world, Vec2 from, Vec2 
     }
   }
   if (!done[static_cast<std::size_t>(goal)])
-    return Status{StatusCode::invalid_argument, "no route from " + where(from) + " to " + where(to) + " keeping " +
+    return Status{StatusCode::invalid_argument, "no route from " + point_text(from) + " to " + point_text(to) + " keeping " +
                                                     config::plain(cfg.robot_radius) + " m from walls and unknown cells"};
   std::vector<Vec2> route;
   for (int i = goal; i != -1; i = parent[static_cast<std::size_t>(i)]) route.push_back(g.centre(i));

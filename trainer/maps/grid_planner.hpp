@@ -10,6 +10,7 @@
 // The heuristic (straight-line distance) never overestimates, so the route
 // is the cheapest one on the grid. 8-connected; diagonal steps may not cut a
 // blocked corner.
+#include <string>
 #include <vector>
 
 #include "maps/map_world.hpp"
@@ -17,13 +18,16 @@
 namespace agv::maps {
 
 struct GridPlannerConfig {
-  double cell = 0.1;                 // [m] planning grid (never finer than the map)
+  double cell = 0.1;                 // [m] planning grid (never finer than the map, and at most 16 million cells)
   double robot_radius = 0.4;         // [m] clearance every route cell keeps (the 0.6 x 0.4 m body's half diagonal is 0.36)
   double preferred_clearance = 1.0;  // [m]
   double clearance_weight = 4.0;
 
   Status validate() const;
 };
+
+// "(x, y)" to the centimetre, for messages.
+std::string point_text(Vec2 p);
 
 // Points from `from` to `to` (both included, exactly), one per grid cell
 // passed. A clear error when either end is blocked or there is no route.

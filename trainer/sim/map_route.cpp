@@ -40,8 +40,6 @@ double lane_width(const maps::MapWorld& world, std::span<const Vec2> dense, cons
   return std::clamp(*k, cfg.min_aisle_width, cfg.max_aisle_width);
 }
 
-std::string where(Vec2 p) { return "(" + config::plain(std::round(p.x * 100) / 100) + ", " + config::plain(std::round(p.y * 100) / 100) + ")"; }
-
 // Free distance from `p` along unit `dir` before a wall (or `limit`).
 double free_run(const maps::MapWorld& world, Vec2 p, Vec2 dir, double limit) {
   const double step = 0.5 * world.map().resolution();
@@ -62,7 +60,7 @@ Result<Scenario> map_route_scenario(std::shared_ptr<const maps::MapWorld> world,
   if (!dense.ok()) return dense.status();
 
   Scenario sc;
-  sc.name = "map " + world->map().source() + " " + where(from) + " -> " + where(to);
+  sc.name = "map " + world->map().source() + " " + maps::point_text(from) + " -> " + maps::point_text(to);
   sc.map = world;
   sc.map_file = world->map().source();
   sc.aisle_width = lane_width(*world, *dense, cfg);
