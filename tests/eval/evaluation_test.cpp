@@ -41,6 +41,24 @@ TEST(Suites, CrossingPeopleMeetTheAgvAndAttributionSeparatesTheirContacts) {
   EXPECT_LE(rule->at_fault_collision_rate, rule->collision_rate);
 }
 
+TEST(Suites, TheValidationMixSplitsOverTheChosenSuites) {
+  // All five by default: multi-agv and random-dynamic scenes bring other AGVs.
+  const auto all = validation_mix(20);
+  ASSERT_EQ(all.size(), 20u);
+  int with_agvs = 0;
+  for (const auto& sc : all) with_agvs += !sc.agvs.empty();
+  EXPECT_GE(with_agvs, 8);
+  // random-static alone: seed set 0 of that suite, nothing else.
+  const auto statics = validation_mix(20, {"random-static"});
+  auto expected = make_suite("random-static", 20, 0);
+  ASSERT_TRUE(expected.ok());
+  ASSERT_EQ(statics.size(), 20u);
+  for (std::size_t i = 0; i < statics.size(); ++i) {
+    EXPECT_TRUE(statics[i].agvs.empty());
+    EXPECT_EQ(statics[i].seed, (*expected)[i].seed);
+  }
+}
+
 TEST(Suites, NamedSuitesAndErrors) {
   auto paper = make_suite("paper-turn", 500, 1);
   ASSERT_TRUE(paper.ok());

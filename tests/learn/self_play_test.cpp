@@ -59,7 +59,7 @@ TEST(SelfPlay, ACollectorWithSelfPlayAgvsIsRepeatable) {
   rc.other_agvs = 2;
   rc.other_agv_planners = {"self", "tentacle-rule"};
   auto run = [&] {
-    Collector c(2, {{1.0, rc}}, sim::EnvConfig{}, ActionDecodeConfig{}, 7);
+    Collector c(2, {{1.0, rc, {}}}, sim::EnvConfig{}, ActionDecodeConfig{}, 7);
     ReplayBuffer replay(1000, sim::state_spec_for(sim::EnvConfig{}).size(), ActionDecodeConfig{}.size());
     std::vector<EpisodeResult> finished;
     for (int i = 0; i < 200; ++i) c.step(nullptr, 0.3, replay, finished);  // warm-up: random actions for the ego and self-play AGVs

@@ -52,13 +52,28 @@ TEST(TrainConfig, ABadMixtureEntryIsRefusedByName) {
   EXPECT_FALSE(parse_train_config("env:\n  mixture: {weight: 1}\n", "m.yaml").ok());
 }
 
+TEST(TrainConfig, ValidationSuitesAreChosenByNameAndBelongToTheConfig) {
+  auto all = parse_train_config("seed: 3\n", "all.yaml");
+  ASSERT_TRUE(all.ok());
+  EXPECT_TRUE(all->validation_suites.empty());  // every suite
+  auto some = parse_train_config("seed: 3\nrun:\n  validation_suites: [random-static, crossing]\n", "some.yaml");
+  ASSERT_TRUE(some.ok()) << some.status().to_string();
+  EXPECT_EQ(some->validation_suites, (std::vector<std::string>{"random-static", "crossing"}));
+  // A checkpoint of one refuses to resume under the other.
+  EXPECT_NE(all->describe(), some->describe());
+  auto typo = parse_train_config("run:\n  validation_suites: [random-statc]\n", "t.yaml");
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.status().message().find("run.validation_suites"), std::string::npos) << typo.status().message();
+  EXPECT_FALSE(parse_train_config("run:\n  validation_suites: []\n", "e.yaml").ok());
+}
+
 TEST(TrainConfig, EachKindIsDrawnInItsWeightsShare) {
-  const std::vector<SceneKind> kinds{{3.0, {}}, {1.0, {}}};
+  const std::vector<SceneKind> kinds{{3.0, {}, {}}, {1.0, {}, {}}};
   EXPECT_EQ(pick_scene_kind(kinds, 0.0), 0u);
   EXPECT_EQ(pick_scene_kind(kinds, 0.74), 0u);
   EXPECT_EQ(pick_scene_kind(kinds, 0.76), 1u);
   EXPECT_EQ(pick_scene_kind(kinds, 0.999999), 1u);
-  EXPECT_EQ(pick_scene_kind({{1.0, {}}}, 0.5), 0u);
+  EXPECT_EQ(pick_scene_kind({{1.0, {}, {}}}, 0.5), 0u);
 }
 
 }  // namespace

@@ -111,6 +111,21 @@ TEST(Trainer, ResumesFromItsCheckpoint) {
   EXPECT_EQ(train(cfg, o).status().code(), StatusCode::parse_error);
 }
 
+TEST(Trainer, StopsAtTheFirstExportThatReachesTheTargetSuccess) {
+  TrainConfig cfg = tiny();
+  const std::string d = fresh_dir("until");
+  TrainOptions o;
+  o.out_dir = d;
+  o.threads = 1;
+  o.max_updates = 10 * cfg.export_every;
+  o.until_success = 0.0;  // any export reaches it
+  o.progress = false;
+  auto s = train(cfg, o);
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  EXPECT_EQ(s->updates, cfg.export_every);
+  EXPECT_EQ(s->best.version, 1);
+}
+
 TEST(Trainer, WorkerThreadsKeepTheInsertRatio) {
   const TrainConfig cfg = tiny();
   const std::string d = fresh_dir("threads");

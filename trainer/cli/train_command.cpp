@@ -15,6 +15,7 @@
 #include "files/data_dir.hpp"
 #include "agv/dds/policy_publisher.hpp"
 #include "agv/dds/vehicle_status_reader.hpp"
+#include "eval/suites.hpp"
 #include "service/training_service.hpp"
 
 namespace agv::cli {
@@ -26,6 +27,8 @@ struct TrainArgs {
   int threads = 2;
   long steps = -1;
   double minutes = -1;
+  double until_success = -1;
+  std::vector<std::string> validation_suites;  // overrides run.validation_suites when given
   std::uint64_t seed = 0;
   CLI::Option* seed_option = nullptr;  // given or not
   bool resume = false, force = false, json = false;
@@ -74,12 +77,14 @@ int run_train(const TrainArgs& a) {
     return fail("train", cfg.status());
   }
   if (a.seed_option->count() > 0) cfg->seed = a.seed;
+  if (!a.validation_suites.empty()) cfg->validation_suites = a.validation_suites;
   if (Status s = prepare_out_dir(a); !s.ok()) return fail("train", s);
   service::TrainOptions opts;
   opts.out_dir = a.out;
   opts.threads = a.threads;
   opts.max_updates = a.steps;
   opts.max_minutes = a.minutes;
+  opts.until_success = a.until_success;
   opts.resume = a.resume;
   opts.local_workers = a.local_workers;
   opts.version_base = a.version_base;
@@ -179,6 +184,12 @@ Runner add_train_command(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   auto* steps = sub->add_option("--steps", args->steps, "Stop after this many learner updates")->check(CLI::PositiveNumber);
   sub->add_option("--minutes", args->minutes, "Stop after this much wall time")->check(finite_positive())->excludes(steps);
+  sub->add_option("--until-success", args->until_success,
+                  "Also stop at the first export whose validation success reaches this fraction (time to quality)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--validation-suites", args->validation_suites, "Override run.validation_suites: the suites validation is split over")
+      ->check(CLI::IsMember(eval::validation_suite_names()))
+      ->delimiter(',');
   args->seed_option = sub->add_option("--seed", args->seed, "Override the config's seed")->check(seed_check());
   auto* resume = sub->add_flag("--resume", args->resume, "Continue from OUT/checkpoint.bin");
   sub->add_flag("--force", args->force, "OUT holds an earlier run: keep it as OUT.old-N and start anew")->excludes(resume);

@@ -60,4 +60,5 @@ run:
   eval_episodes: 80      # validation episodes per export: seed set 0 of `agv eval` (never trained on), split evenly
                          # over random-static, random-dynamic, multi-agv, crossing and narrow-passage; every timeout is a failure.
                          # The best one is kept as OUT/best.onnx. Report on another set (agv eval --seed 1).
+  # validation_suites: [random-static]  # optional: split validation over some of those five only (all five when absent)
   sync_every: 500        # updates between actor snapshots for the workers

@@ -107,8 +107,13 @@ Result<std::vector<sim::Scenario>> make_suite(const std::string& name, int count
                                                                          "density-N, or a file)"};
 }
 
-std::vector<sim::Scenario> validation_mix(int episodes) {
-  const std::vector<std::string> suites{"random-static", "random-dynamic", "multi-agv", "crossing", "narrow-passage"};
+const std::vector<std::string>& validation_suite_names() {
+  static const std::vector<std::string> names{"random-static", "random-dynamic", "multi-agv", "crossing", "narrow-passage"};
+  return names;
+}
+
+std::vector<sim::Scenario> validation_mix(int episodes, const std::vector<std::string>& chosen) {
+  const std::vector<std::string>& suites = chosen.empty() ? validation_suite_names() : chosen;
   std::vector<sim::Scenario> out;
   for (std::size_t i = 0; i < suites.size(); ++i) {
     const int share = episodes / static_cast<int>(suites.size()) + (static_cast<int>(i) < episodes % static_cast<int>(suites.size()));

@@ -35,6 +35,9 @@ Result<std::vector<sim::Scenario>> map_suite(const std::string& map_yaml, int co
 // (random-static, random-dynamic, multi-agv, crossing, narrow-passage), so an export is
 // selected for every kind of scene, not for the training distribution alone.
 // Crossing scenes need a wait and a restart; a timeout counts as a failure.
-std::vector<sim::Scenario> validation_mix(int episodes);
+// `suites` narrows the split to some of them (TrainConfig::validation_suites;
+// empty: all five).
+std::vector<sim::Scenario> validation_mix(int episodes, const std::vector<std::string>& suites = {});
+const std::vector<std::string>& validation_suite_names();  // the five
 
 }  // namespace agv::eval

@@ -21,6 +21,11 @@ std::string TrainConfig::describe() const {
     << ";batch=" << learner.batch_size << ";buffer=" << buffer_size << ";warmup=" << warmup_steps
     << ";ratio=" << inserts_per_update << ";reward=" << reward.w_tangent << "," << reward.w_normal << "," << reward.collision << ","
     << reward.w_zone << "," << reward.stop_cost << ";state=v" << state_version;
+  // Only when chosen, so that checkpoints written before the key resume.
+  if (!validation_suites.empty()) {
+    o << ";validation=";
+    for (const std::string& s : validation_suites) o << s << ",";
+  }
   return o.str();
 }
 
@@ -174,11 +179,12 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     }
     if (top.has("run")) {
       const config::Section r(top.child("run"), "run", path,
-                              {"export_every", "checkpoint_every", "checkpoint_replay", "eval_episodes", "sync_every"});
+                              {"export_every", "checkpoint_every", "checkpoint_replay", "eval_episodes", "validation_suites", "sync_every"});
       r.integer("export_every", c.export_every, 1, 1000000000);
       r.integer("checkpoint_every", c.checkpoint_every, 1, 1000000000);
       r.boolean("checkpoint_replay", c.checkpoint_replay);
       r.integer("eval_episodes", c.eval_episodes, 0, 100000);
+      r.texts("validation_suites", c.validation_suites, 5, {"random-static", "random-dynamic", "multi-agv", "crossing", "narrow-passage"});
       r.integer("sync_every", c.sync_every, 1, 1000000000);
     }
   } catch (const YAML::Exception& e) {

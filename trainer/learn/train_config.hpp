@@ -49,6 +49,9 @@ struct TrainConfig {
   long export_every = 5000, checkpoint_every = 10000;
   bool checkpoint_replay = false;
   int eval_episodes = 80;
+  // run.validation_suites: the random suites the validation episodes are
+  // split over (eval::validation_mix); empty: every one of them.
+  std::vector<std::string> validation_suites;
   long sync_every = 500;
   std::string source;  // the file it came from, for the model card
 

@@ -59,7 +59,7 @@ class Run {
     export_cfg_.out_dir = opts.out_dir;
     export_cfg_.spec = spec_;
     export_cfg_.action = action_;
-    export_cfg_.validation = eval::validation_mix(cfg.eval_episodes);
+    export_cfg_.validation = eval::validation_mix(cfg.eval_episodes, cfg.validation_suites);
     export_cfg_.metadata = {{"agv.algorithm", cfg.learner.td3 ? "td3" : "ddpg"}, {"agv.seed", std::to_string(cfg.seed)}};
   }
 
@@ -127,6 +127,7 @@ class Run {
     if (g_stop_requested.load() || !diverged_.empty()) return true;
     if (opts_.max_updates >= 0 && learner_.updates() >= opts_.max_updates) return true;
     if (opts_.max_minutes >= 0 && seconds() >= 60.0 * opts_.max_minutes) return true;
+    if (opts_.until_success >= 0 && exports_ > 0 && best_export_.eval_success >= opts_.until_success) return true;
     return false;
   }
 

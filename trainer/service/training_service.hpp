@@ -23,6 +23,7 @@ struct TrainOptions {
   int threads = 2;           // 1: collection and learning interleaved on one thread (bit-for-bit repeatable)
   long max_updates = -1;     // stop after this many learner updates (-1: no limit)
   double max_minutes = -1;   // stop after this much wall time (-1: no limit)
+  double until_success = -1; // stop at the first export whose validation success reaches this (-1: never)
   bool resume = false;
   bool progress = true;      // a progress line on stderr
   int local_workers = -1;    // worker threads here (-1: threads - 1, at least 1; 0: remote workers only)
