@@ -99,7 +99,7 @@ agv_folder(agv_export export
 
 # Pictures (OpenCV): scenes, plots, the paper's figures.
 agv_folder(agv_viz viz
-  SOURCES viz/scene_png.cpp viz/plot_png.cpp viz/training_reward.cpp
+  SOURCES viz/scene_png.cpp viz/plot_png.cpp viz/training_reward.cpp viz/validation_curves.cpp
   PUBLIC agv_eval opencv_core
   PRIVATE agv_files agv_sim opencv_imgproc opencv_imgcodecs opencv_videoio)
 
@@ -138,6 +138,7 @@ add_executable(agv
   cli/bench_command.cpp
   cli/onnx_command.cpp
   cli/train_command.cpp
+  cli/curves_command.cpp
   cli/eval_command.cpp
   cli/dds_commands.cpp
   cli/fleet_command.cpp

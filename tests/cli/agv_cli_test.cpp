@@ -226,6 +226,44 @@ TEST(AgvFigures, AFolderNameWithQuotesAndSemicolonsIsJustAName) {
   EXPECT_FALSE(std::filesystem::exists(canary)) << "a shell ran part of the folder name";
 }
 
+// Time to quality from runs' metrics.csv: each run's first time at the target,
+// the median counting a run that never got there as the slowest.
+TEST(AgvCurves, TimesEachRunToTheTargetAndDrawsTheCurves) {
+  const std::filesystem::path tmp = std::filesystem::path(AGV_TEST_TMP) / "curves";
+  std::filesystem::remove_all(tmp);
+  const std::string header = "wall_s,env_steps,episodes,updates,updates_per_s,sigma,reward_100,success_100,critic_loss,actor_q,eval_success\n";
+  auto write_run = [&](const std::string& name, const std::vector<std::pair<double, double>>& rows) {
+    std::filesystem::create_directories(tmp / name);
+    std::ofstream out(tmp / name / "metrics.csv");
+    out << header;
+    for (const auto& [t, s] : rows) out << t << ",0,0,0,0,0.4,0,0,0,0," << s << "\n";
+  };
+  write_run("a", {{10, 0.0}, {100, 0.5}, {200, 0.96}, {300, 0.9}});
+  write_run("b", {{10, 0.0}, {150, 0.95}});
+  write_run("c", {{10, 0.0}, {400, 0.8}});
+  const CommandResult r = agv_exec({"curves", (tmp / "a").string(), (tmp / "b").string(), (tmp / "c").string(), "--target", "0.95",
+                                    "--json", "--png", (tmp / "curves.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["runs"][0]["seconds_to_target"].get<double>(), 200.0);
+  EXPECT_DOUBLE_EQ(j["runs"][1]["seconds_to_target"].get<double>(), 150.0);
+  EXPECT_TRUE(j["runs"][2]["seconds_to_target"].is_null());
+  EXPECT_DOUBLE_EQ(j["runs"][2]["best_success"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(j["median_seconds_to_target"].get<double>(), 200.0);  // 150, 200, never
+  std::ifstream png(tmp / "curves.png", std::ios::binary);
+  std::string magic(4, '\0');
+  png.read(magic.data(), 4);
+  EXPECT_EQ(magic.substr(1, 3), "PNG");
+  // Two of three runs short of the target: no median. A file that is not a metrics.csv: a clear error.
+  const CommandResult none = agv_exec({"curves", (tmp / "c").string(), (tmp / "c").string(), (tmp / "b").string(), "--json"});
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_TRUE(nlohmann::json::parse(none.out)["median_seconds_to_target"].is_null());
+  std::ofstream(tmp / "c" / "metrics.csv") << "episode,reward\n1,2\n";
+  const CommandResult bad = agv_exec({"curves", (tmp / "c").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("not a metrics.csv"), std::string::npos) << bad.err;
+}
+
 // A vehicle's checks from the command line: the shipped model passes; one
 // flipped bit in a weight (the file then signed or not, it does not matter)
 // is refused with its reason; a stamped copy is renumbered, never overwritten.
@@ -312,7 +350,8 @@ std::string drawn_carmen_log(int scans, bool broken) {
       double r = 81.9;  // no return
       if (std::abs(s) > 1e-9) r = std::min(r, 1.0 / std::abs(s));          // the walls
       if (c > 0 && s < 0 && std::abs(2.5 / c * s + 0.5) < 0.3) r = std::min(r, 2.5 / c);  // the box face at x = 2.5
-      log += broken && k == 2 && i == 7 ? std::string(" 1.5x") : " " + std::to_string(r);  // a corrupt reading
+      log += ' ';
+      log += broken && k == 2 && i == 7 ? std::string("1.5x") : std::to_string(r);  // a corrupt reading
     }
     log += " 0 0 0 " + std::to_string(0.05 * k) + " 0 0 " + std::to_string(0.1 * k) + " host " + std::to_string(0.1 * k) + "\n";
   }
@@ -433,8 +472,11 @@ TEST(AgvMap, SimDrivesAPlannedRouteAndEvalGivesEveryEvalKey) {
   for (const char* p : {"drl", "drl+shield", "tentacle-rule", "apf"}) {
     ASSERT_TRUE(j.contains(p)) << p;
     EXPECT_EQ(j[p]["episodes"], 6);
-    for (const auto& [key, value] : every_eval.items())
-      if (key != "planner" && key != "suite") EXPECT_TRUE(j[p].contains(key)) << p << " lacks " << key;
+    for (const auto& [key, value] : every_eval.items()) {
+      if (key != "planner" && key != "suite") {
+        EXPECT_TRUE(j[p].contains(key)) << p << " lacks " << key;
+      }
+    }
   }
   EXPECT_EQ(j["tentacle-rule"]["static_collision_rate"], 0.0);
   EXPECT_EQ(agv("eval --map " + map + " --suite random-static").exit_code, 2);

@@ -22,5 +22,6 @@ Runner add_worker_command(CLI::App& app);
 Runner add_figures_command(CLI::App& app);
 Runner add_replay_command(CLI::App& app);
 Runner add_drive_command(CLI::App& app);
+Runner add_curves_command(CLI::App& app);
 
 }  // namespace agv::cli

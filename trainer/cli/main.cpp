@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(agv::cli::add_fleet_command);
   add(agv::cli::add_worker_command);
   add(agv::cli::add_figures_command);
+  add(agv::cli::add_curves_command);
   add(agv::cli::add_replay_command);
   add(agv::cli::add_drive_command);
   // An unknown subcommand says so, with the list (CLI11 would only say that
