@@ -53,12 +53,24 @@ std::span<const SegmentGrid::Entry> SegmentGrid::cell_entries(std::int64_t ix, s
 
 void SegmentGrid::near(Vec2 p, double radius, std::vector<std::uint32_t>& out) const {
   const std::size_t first = out.size();
-  for (std::int64_t ix = coord(p.x - radius); ix <= coord(p.x + radius); ++ix)
-    for (std::int64_t iy = coord(p.y - radius); iy <= coord(p.y + radius); ++iy)
-      for (const Entry& e : cell_entries(ix, iy))
-        // Once each, so `out` never needs more room than there are segments
-        // (the few near the AGV: a linear look-up beats sorting).
-        if (std::find(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(), e.segment) == out.end()) out.push_back(e.segment);
+  const std::int64_t x0 = coord(p.x - radius), x1 = coord(p.x + radius);
+  const std::int64_t y0 = coord(p.y - radius), y1 = coord(p.y + radius);
+  // The cells (ix, y0..y1) of one row are consecutive keys on each side of
+  // iy = 0 (key() keeps iy's two's-complement bits): one search per part
+  // instead of one per cell.
+  const auto add_run = [&](std::int64_t ix, std::int64_t lo, std::int64_t hi) {
+    if (lo > hi) return;
+    const std::uint64_t last = key(ix, hi);
+    auto it = std::lower_bound(entries_.begin(), entries_.end(), key(ix, lo), [](const Entry& e, std::uint64_t c) { return e.cell < c; });
+    for (; it != entries_.end() && it->cell <= last; ++it)
+      // Once each, so `out` never needs more room than there are segments
+      // (the few near the AGV: a linear look-up beats sorting).
+      if (std::find(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(), it->segment) == out.end()) out.push_back(it->segment);
+  };
+  for (std::int64_t ix = x0; ix <= x1; ++ix) {
+    add_run(ix, y0, std::min<std::int64_t>(y1, -1));
+    add_run(ix, std::max<std::int64_t>(y0, 0), y1);
+  }
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
 }
 

@@ -10,6 +10,12 @@ namespace {
 
 float clampf(double v, double lo, double hi) { return static_cast<float>(std::clamp(v, lo, hi)); }
 
+// The least float >= v: for a float r, r >= float_at_least(v) exactly when r >= v.
+float float_at_least(double v) {
+  const float f = static_cast<float>(v);
+  return f < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
 }  // namespace
 
 StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
@@ -27,17 +33,13 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   previous_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
-  invalid_.assign(static_cast<std::size_t>(spec_.sectors), 0);
-  reading_.resize(n);
-  beam_sector_.resize(n);
   const int sectors = spec_.sectors;
   sector_beams_.assign(static_cast<std::size_t>(sectors), 0);
   for (int i = 0; i < n; ++i) {
     const double a = spec_.laser.mount_yaw + spec_.laser.angle(i);
     beam_cos_[i] = static_cast<float>(std::cos(a));
     beam_sin_[i] = static_cast<float>(std::sin(a));
-    beam_sector_[i] = static_cast<int>(static_cast<long>(i) * sectors / n);
-    ++sector_beams_[beam_sector_[i]];
+    ++sector_beams_[static_cast<long>(i) * sectors / n];
   }
   // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.
   sector_angle_.resize(static_cast<std::size_t>(sectors));
@@ -56,36 +58,36 @@ void StateBuilder::prepare(const GlobalPath& path) {
 }
 
 void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float> sector_min) {
+  // Sector by sector (each sector's beams are consecutive), in branch-free
+  // loops the compiler vectorizes. A reading r is unknown when !(r >= min)
+  // (NaN or too short), no return when r >= max, else a hit: classify_range
+  // with float thresholds that decide every float reading as it does.
   const LaserConfig& laser = spec_.laser;
-  const int beams = laser.beams, sectors = spec_.sectors;
-  std::fill(sector_min.begin(), sector_min.end(), 1.0f);
-  // Invalid beams per sector first: isolated ones are dropped, a blind
-  // sector's are obstacles at range_min.
-  std::fill(invalid_.begin(), invalid_.end(), 0);
-  for (int i = 0; i < beams; ++i) {
-    reading_[i] = classify_range(ranges[i], laser);
-    invalid_[beam_sector_[i]] += reading_[i] == BeamReading::unknown;
-  }
-  blind_sectors_ = 0;
-  for (int k = 0; k < sectors; ++k) {
-    const bool blind = invalid_[k] > laser.blind_share * sector_beams_[k];
-    invalid_[k] = blind;  // from here on: whether sector k is blind
-    blind_sectors_ += blind;
-  }
-  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float* r = ranges.data();
+  const float lo = float_at_least(laser.range_min), hi = float_at_least(laser.range_max);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inv_max = static_cast<float>(1.0 / laser.range_max);
   const float mx = static_cast<float>(laser.mount.x), my = static_cast<float>(laser.mount.y);
-  for (int i = 0; i < beams; ++i) {
-    float r = ranges[i];
-    switch (reading_[i]) {
-      case BeamReading::unknown: r = invalid_[beam_sector_[i]] ? static_cast<float>(laser.range_min) : nan; break;
-      case BeamReading::no_return: r = nan; break;
-      case BeamReading::hit: break;
+  blind_sectors_ = 0;
+  for (int k = 0, first = 0; k < spec_.sectors; first += sector_beams_[k], ++k) {
+    const int end = first + sector_beams_[k];
+    // Invalid beams first: isolated ones are dropped, a blind sector's are
+    // obstacles at range_min.
+    int unknown = 0;
+#pragma omp simd reduction(+ : unknown)
+    for (int i = first; i < end; ++i) unknown += !(r[i] >= lo);
+    const bool blind = unknown > laser.blind_share * sector_beams_[k];
+    blind_sectors_ += blind;
+    const float unknown_at = blind ? static_cast<float>(laser.range_min) : nan;
+    float m = 1.0f;
+#pragma omp simd reduction(min : m)
+    for (int i = first; i < end; ++i) {
+      const float range = !(r[i] >= lo) ? unknown_at : (r[i] >= hi ? nan : r[i]);
+      xs_[i] = mx + range * beam_cos_[i];
+      ys_[i] = my + range * beam_sin_[i];
+      const float normalized = range == range ? range * inv_max : 1.0f;  // NaN: no return, the sector's far end
+      m = m < normalized ? m : normalized;
     }
-    xs_[i] = mx + r * beam_cos_[i];
-    ys_[i] = my + r * beam_sin_[i];
-    const float normalized = std::isnan(r) ? 1.0f : r / static_cast<float>(laser.range_max);
-    float& m = sector_min[beam_sector_[i]];
-    m = std::min(m, normalized);
+    sector_min[k] = m;
   }
 }
 
@@ -129,16 +131,7 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
 }
 
 ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
-  ZoneFreeLengths f = free_lengths(curvature, spec_.zones, xs_, ys_);
-  for (const Segment& e : near_edges_) {
-    // D_s lies inside D_b (ZoneConfig::validate): an edge that leaves D_b
-    // free leaves D_s free too, and most edges do.
-    const double warning = free_length(curvature, spec_.zones.warning, e);
-    if (warning >= spec_.zones.warning.length) continue;
-    f.warning = std::min(f.warning, warning);
-    f.collision = std::min(f.collision, free_length(curvature, spec_.zones.collision, e));
-  }
-  return f;
+  return free_lengths(curvature, spec_.zones, xs_, ys_, near_edges_);
 }
 
 Status StateBuilder::build(const Observation& obs, std::span<float> state) {

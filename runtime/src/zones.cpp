@@ -56,6 +56,12 @@ struct ArcBand {
   double length_from_angle(double psi, const Band& band) const {
     return psi > phi_max ? band.length : std::min(band.length, psi * radius);
   }
+  // The same from the first contact's pseudo-angle (+inf: no contact).
+  double length_from_key(double key, const Band& band) const {
+    return std::isfinite(key) ? length_from_angle(angle_from_pseudo(key), band) : band.length;
+  }
+  // Contacts at this pseudo-angle or beyond leave the band free.
+  double clear_key() const { return phi_max >= kTwoPi ? 4.0 : pseudo_angle(std::cos(phi_max), std::sin(phi_max)); }
 };
 
 double circle_straight(const Band& band, const Circle& c) {
@@ -104,20 +110,22 @@ double segment_straight(const Band& band, const Segment& s) {
   return std::min(s.a.x + clip->t0 * d.x, s.a.x + clip->t1 * d.x);
 }
 
-double segment_arc(const ArcBand& arc, const Band& band, const Segment& s) {
+// The pseudo-angle of the first contact of the band with segment s, 0 when
+// it touches the band's rear cross-section (contact now), +inf for none.
+double segment_arc_key(const ArcBand& arc, const Segment& s) {
+  const double none = std::numeric_limits<double>::infinity();
   // A segment wholly inside the inner circle or outside the outer one misses
   // the annulus, and with it the band and its rear cross-section: most wall
   // pieces of a turn, for most tentacles.
   const double far2 = std::max(norm2(s.a - arc.center), norm2(s.b - arc.center));
-  if (far2 < arc.inner * arc.inner || distance_to_segment(arc.center, s) > arc.outer) return band.length;
+  if (far2 < arc.inner * arc.inner || distance_to_segment(arc.center, s) > arc.outer) return none;
   // The band's rear cross-section (x = 0) touching the segment means contact now.
   const Segment rear{{0.0, arc.radius - arc.outer}, {0.0, arc.radius - arc.inner}};
   if (clip_segment_to_box(s.a, s.b, Box{0.0, 0.0, rear.a.y, rear.b.y})) return 0.0;
   // Seen from C the polar angle is monotone along a line, so the first angle of
   // segment n annulus is at an endpoint inside the annulus or a crossing of
-  // the inner or outer circle. Candidates are compared by pseudo-angle; only
-  // the winner is converted to an angle.
-  double best = std::numeric_limits<double>::infinity();
+  // the inner or outer circle. Candidates are compared by pseudo-angle.
+  double best = none;
   auto consider = [&](Vec2 p) { best = std::min(best, arc.pseudo_angle_of(p)); };
   for (Vec2 p : {s.a, s.b}) {
     const double d2 = norm2(p - arc.center);
@@ -129,8 +137,25 @@ double segment_arc(const ArcBand& arc, const Band& band, const Segment& s) {
     const int count = segment_circle_crossings(s, arc.center, radius_circle, crossing);
     for (int i = 0; i < count; ++i) consider(crossing[i]);
   }
-  return std::isfinite(best) ? arc.length_from_angle(angle_from_pseudo(best), band) : band.length;
+  return best;
 }
+
+// One zone's first contact as a key that orders contacts along the band: the
+// x of the contact on a straight band, its pseudo-angle around C on an arc.
+// Keys of points and segments are compared first; only the least becomes a
+// length (one arc tangent per zone, not one per segment).
+struct ZoneKeys {
+  bool straight;
+  ArcBand arc;
+  const Band& band;
+  double clear;  // keys at or beyond this leave the band free
+
+  ZoneKeys(double curvature, const Band& b)
+      : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b),
+        clear(straight ? b.length : arc.clear_key()) {}
+  double of(const Segment& mirrored) const { return straight ? segment_straight(band, mirrored) : segment_arc_key(arc, mirrored); }
+  double length(double key) const { return straight ? std::min(key, band.length) : arc.length_from_key(key, band); }
+};
 
 }  // namespace
 
@@ -151,16 +176,19 @@ double free_length(double curvature, const Band& band, const Circle& obstacle) {
 }
 
 double free_length(double curvature, const Band& band, const Segment& edge) {
-  const Segment s{mirror_if_right(curvature, edge.a), mirror_if_right(curvature, edge.b)};
-  if (std::abs(curvature) < kStraight) return segment_straight(band, s);
-  return segment_arc(ArcBand(std::abs(curvature), band), band, s);
+  const ZoneKeys zone(curvature, band);
+  return zone.length(zone.of({mirror_if_right(curvature, edge.a), mirror_if_right(curvature, edge.b)}));
 }
 
-ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones,
-                             std::span<const float> xs, std::span<const float> ys) {
-  // One branch-free pass over the points for both zones, written so the
-  // compiler vectorizes it (omp simd min-reductions; NaN points fail every
-  // comparison and drop out as +inf).
+namespace {
+
+// The keys (ZoneKeys) of both zones' first contacts with a cloud of points, in
+// one branch-free pass written so the compiler vectorizes it (omp simd
+// min-reductions; NaN points fail every comparison and drop out as +inf).
+struct PointKeys {
+  float collision, warning;
+};
+PointKeys point_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys) {
   const std::size_t n = std::min(xs.size(), ys.size());
   const float* x = xs.data();
   const float* y = ys.data();
@@ -179,7 +207,7 @@ ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones,
       best_s = best_s < in_s ? best_s : in_s;
       best_b = best_b < in_b ? best_b : in_b;
     }
-    return {std::min<double>(best_s, zones.collision.length), std::min<double>(best_b, zones.warning.length)};
+    return {best_s, best_b};
   }
 
   // Relative to the turn centre C = (0, R), rotated so that the start point o
@@ -200,10 +228,26 @@ ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones,
     best_s = best_s < in_s ? best_s : in_s;
     best_b = best_b < in_b ? best_b : in_b;
   }
-  auto to_length = [](float best, const ArcBand& arc, const Band& band) {
-    return std::isfinite(best) ? arc.length_from_angle(angle_from_pseudo(best), band) : band.length;
-  };
-  return {to_length(best_s, arc_s, zones.collision), to_length(best_b, arc_b, zones.warning)};
+  return {best_s, best_b};
+}
+
+}  // namespace
+
+ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                             std::span<const Segment> edges) {
+  const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
+  const PointKeys points = point_keys(curvature, zones, xs, ys);
+  double key_s = points.collision, key_b = points.warning;
+  for (const Segment& e : edges) {
+    const Segment m{mirror_if_right(curvature, e.a), mirror_if_right(curvature, e.b)};
+    // D_s lies inside D_b (ZoneConfig::validate): an edge that leaves D_b
+    // free leaves D_s free too, and most edges do.
+    const double warning = b.of(m);
+    if (warning >= b.clear) continue;
+    key_b = std::min(key_b, warning);
+    key_s = std::min(key_s, s.of(m));
+  }
+  return {s.length(key_s), b.length(key_b)};
 }
 
 }  // namespace agv

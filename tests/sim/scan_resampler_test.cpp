@@ -88,7 +88,7 @@ TEST(ScanResampler, EverySensorLayoutGivesTheModelItsOwnScannersFeatures) {
     EXPECT_TRUE(r->unseen_beams().empty()) << s.info.name << " covers +-120 deg";
     const std::vector<float> ranges = scene.measure(s);
     std::vector<float> model(static_cast<std::size_t>(spec.laser.beams));
-    ASSERT_TRUE(r->resample(std::vector<LaserScan>{{s.info.angle_min, s.info.angle_increment, ranges}}, model).ok());
+    ASSERT_TRUE(r->resample(std::vector<LaserScan>{{s.info.angle_min, s.info.angle_increment, ranges, {}}}, model).ok());
     const std::vector<float> got = scene.state(model);
     for (int k = 0; k < spec.sectors; ++k)  // sector minima / 8 m
       EXPECT_NEAR(got[k], truth[k], 0.01) << s.info.name << ", sector " << k;
@@ -109,12 +109,15 @@ TEST(ScanResampler, ANarrowScannerLeavesNamedSectorsUnseenAndOccupied) {
   const Scene scene;
   std::vector<float> model(static_cast<std::size_t>(spec.laser.beams));
   const std::vector<float> ranges = scene.measure(lms);
-  ASSERT_TRUE(r->resample(std::vector<LaserScan>{{lms.info.angle_min, lms.info.angle_increment, ranges}}, model).ok());
+  ASSERT_TRUE(r->resample(std::vector<LaserScan>{{lms.info.angle_min, lms.info.angle_increment, ranges, {}}}, model).ok());
   // (the edge beam at -90.6 deg shares half its width with the LMS's first beam)
-  for (int i : r->unseen_beams())
-    if (std::abs(spec.laser.angle(i)) > 91.0 * kDeg) EXPECT_TRUE(std::isnan(model[i])) << "unknown: the blind rule reads it as occupied";
+  for (int i : r->unseen_beams()) {
+    if (std::abs(spec.laser.angle(i)) > 91.0 * kDeg) {
+      EXPECT_TRUE(std::isnan(model[i])) << "unknown: the blind rule reads it as occupied";
+    }
+  }
   auto free_rule = ScanResampler::create(spec.laser, {lms.info}, UnseenRule::free);
-  ASSERT_TRUE(free_rule->resample(std::vector<LaserScan>{{lms.info.angle_min, lms.info.angle_increment, ranges}}, model).ok());
+  ASSERT_TRUE(free_rule->resample(std::vector<LaserScan>{{lms.info.angle_min, lms.info.angle_increment, ranges, {}}}, model).ok());
   for (int i : r->unseen_beams()) EXPECT_TRUE(std::isinf(model[i]));
 
   // Through the Planner: the sectors beyond +-90 deg are named at create,
@@ -149,8 +152,8 @@ TEST(ScanResampler, FrontAndRearScannersTogetherSeeAll) {
   const Scene scene;
   std::vector<float> model(static_cast<std::size_t>(spec.laser.beams));
   const std::vector<float> f = scene.measure(front), b = scene.measure(rear);
-  ASSERT_TRUE(both->resample(std::vector<LaserScan>{{front.info.angle_min, front.info.angle_increment, f},
-                                                    {rear.info.angle_min, rear.info.angle_increment, b}},
+  ASSERT_TRUE(both->resample(std::vector<LaserScan>{{front.info.angle_min, front.info.angle_increment, f, {}},
+                                                    {rear.info.angle_min, rear.info.angle_increment, b, {}}},
                              model)
                   .ok());
   const auto unknown = [&] { return std::count_if(model.begin(), model.end(), [](float v) { return std::isnan(v); }); };
@@ -158,7 +161,7 @@ TEST(ScanResampler, FrontAndRearScannersTogetherSeeAll) {
   // model's mount would see and neither corner does.
   const auto with_both = unknown();
   EXPECT_LE(with_both, 18) << "5 % of the beams";
-  ASSERT_TRUE(alone->resample(std::vector<LaserScan>{{front.info.angle_min, front.info.angle_increment, f}}, model).ok());
+  ASSERT_TRUE(alone->resample(std::vector<LaserScan>{{front.info.angle_min, front.info.angle_increment, f, {}}}, model).ok());
   EXPECT_GE(unknown(), with_both + 40) << "the front corner alone cannot see the right side";
 }
 
@@ -173,9 +176,9 @@ TEST(ScanResampler, AScanThatDoesNotMatchItsScannerIsRefusedByField) {
     EXPECT_EQ(st.code(), StatusCode::invalid_argument);
     EXPECT_NE(st.message().find(fragment), std::string::npos) << st.message();
   };
-  refused({s.info.angle_min, s.info.angle_increment, short_scan}, "scanner 'front': ranges holds 540 beams, expected 541");
-  refused({-M_PI, s.info.angle_increment, ranges}, "scanner 'front': angle_min differs");
-  refused({s.info.angle_min, 0.25 * kDeg, ranges}, "scanner 'front': angle_increment differs");
+  refused({s.info.angle_min, s.info.angle_increment, short_scan, {}}, "scanner 'front': ranges holds 540 beams, expected 541");
+  refused({-M_PI, s.info.angle_increment, ranges, {}}, "scanner 'front': angle_min differs");
+  refused({s.info.angle_min, 0.25 * kDeg, ranges, {}}, "scanner 'front': angle_increment differs");
   EXPECT_FALSE(r->resample({}, model).ok());
   ScannerInfo bad = s.info;
   bad.angle_increment = 0;
@@ -185,7 +188,7 @@ TEST(ScanResampler, AScanThatDoesNotMatchItsScannerIsRefusedByField) {
   EXPECT_FALSE(ScanResampler::create(spec.laser, {bad}).ok());
   // One NaN beam among good ones leaves the model's beam to its neighbours' returns.
   ranges[270] = std::numeric_limits<float>::quiet_NaN();
-  ASSERT_TRUE(r->resample(std::vector<LaserScan>{{s.info.angle_min, s.info.angle_increment, ranges}}, model).ok());
+  ASSERT_TRUE(r->resample(std::vector<LaserScan>{{s.info.angle_min, s.info.angle_increment, ranges, {}}}, model).ok());
   EXPECT_EQ(std::count_if(model.begin(), model.end(), [](float v) { return std::isnan(v); }), 0);
 }
 

@@ -58,10 +58,8 @@ class StateBuilder {
 
   StateSpec spec_;
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
-  std::vector<int> beam_sector_;            // the sector of each beam
-  std::vector<int> sector_beams_;           // beams per sector
+  std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
   std::vector<double> sector_angle_, sector_cos_;  // each sector's centre beam direction
-  std::vector<BeamReading> reading_;        // per beam, in the last scan
   std::vector<float> xs_, ys_;
   std::vector<Segment> near_edges_;         // body frame, within a zone's reach
   std::vector<Segment> lane_edges_;         // body frame, within the laser's range
@@ -71,7 +69,6 @@ class StateBuilder {
   PathProjection projection_;
   // History for S_motion and the closing speeds (fixed size: no allocation).
   std::vector<float> previous_, range_, closing_;
-  std::vector<int> invalid_;  // per sector, in the last scan
   int blind_sectors_ = 0;
   double previous_stamp_ = 0.0;
   bool have_previous_ = false;

@@ -33,14 +33,16 @@ double free_length(double curvature, const Band& band, const Circle& obstacle);
 double free_length(double curvature, const Band& band, const Segment& edge);
 
 // Free lengths of both zones against a cloud of points (the laser returns),
-// given as parallel coordinate arrays in the body frame. Vectorized, allocates
-// nothing; non-finite coordinates are never inside a band.
+// given as parallel coordinate arrays in the body frame, and segments (the
+// aisle edges nearby): the least of free_length over all of them. Vectorized
+// over the points, allocates nothing; non-finite coordinates are never inside
+// a band.
 struct ZoneFreeLengths {
   double collision = 0.0;
   double warning = 0.0;
 };
-ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones,
-                             std::span<const float> xs, std::span<const float> ys);
+ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                             std::span<const Segment> edges = {});
 
 inline bool hits(double free, const Band& band) { return free < band.length; }
 
