@@ -60,8 +60,6 @@ struct ArcBand {
   double length_from_key(double key, const Band& band) const {
     return std::isfinite(key) ? length_from_angle(angle_from_pseudo(key), band) : band.length;
   }
-  // Contacts at this pseudo-angle or beyond leave the band free.
-  double clear_key() const { return phi_max >= kTwoPi ? 4.0 : pseudo_angle(std::cos(phi_max), std::sin(phi_max)); }
 };
 
 double circle_straight(const Band& band, const Circle& c) {
@@ -148,11 +146,8 @@ struct ZoneKeys {
   bool straight;
   ArcBand arc;
   const Band& band;
-  double clear;  // keys at or beyond this leave the band free
 
-  ZoneKeys(double curvature, const Band& b)
-      : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b),
-        clear(straight ? b.length : arc.clear_key()) {}
+  ZoneKeys(double curvature, const Band& b) : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b) {}
   double of(const Segment& mirrored) const { return straight ? segment_straight(band, mirrored) : segment_arc_key(arc, mirrored); }
   double length(double key) const { return straight ? std::min(key, band.length) : arc.length_from_key(key, band); }
 };
@@ -188,7 +183,8 @@ namespace {
 struct PointKeys {
   float collision, warning;
 };
-PointKeys point_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys) {
+[[gnu::always_inline]] inline PointKeys point_keys_body(double curvature, const ZoneConfig& zones, std::span<const float> xs,
+                                                        std::span<const float> ys) {
   const std::size_t n = std::min(xs.size(), ys.size());
   const float* x = xs.data();
   const float* y = ys.data();
@@ -231,6 +227,16 @@ PointKeys point_keys(double curvature, const ZoneConfig& zones, std::span<const 
   return {best_s, best_b};
 }
 
+__attribute__((target("avx512f"))) PointKeys point_keys_avx512(double curvature, const ZoneConfig& zones, std::span<const float> xs,
+                                                              std::span<const float> ys) {
+  return point_keys_body(curvature, zones, xs, ys);
+}
+
+PointKeys point_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  return avx512 ? point_keys_avx512(curvature, zones, xs, ys) : point_keys_body(curvature, zones, xs, ys);
+}
+
 }  // namespace
 
 ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
@@ -240,12 +246,12 @@ ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::spa
   double key_s = points.collision, key_b = points.warning;
   for (const Segment& e : edges) {
     const Segment m{mirror_if_right(curvature, e.a), mirror_if_right(curvature, e.b)};
-    // D_s lies inside D_b (ZoneConfig::validate): an edge that leaves D_b
-    // free leaves D_s free too, and most edges do.
+    // D_s lies inside D_b (ZoneConfig::validate), so an edge touches D_s no
+    // earlier than D_b: one whose D_b contact is no earlier than the first
+    // D_s contact so far changes neither, and most edges are such.
     const double warning = b.of(m);
-    if (warning >= b.clear) continue;
     key_b = std::min(key_b, warning);
-    key_s = std::min(key_s, s.of(m));
+    if (warning < key_s) key_s = std::min(key_s, s.of(m));
   }
   return {s.length(key_s), b.length(key_b)};
 }
