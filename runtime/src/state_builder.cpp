@@ -33,6 +33,7 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   previous_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
+  for (int k = 0; k < spec_.tentacles.n; ++k) curvatures_.push_back(spec_.tentacles.curvature(k));
   const int sectors = spec_.sectors;
   sector_beams_.assign(static_cast<std::size_t>(sectors), 0);
   for (int i = 0; i < n; ++i) {
@@ -154,11 +155,10 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
   add_lane_to_sectors(spec_.laser, wedges_, lane_edges_, state.subspan(0, spec_.sectors));
   update_motion(obs, state.subspan(0, spec_.sectors), state);
-  const TentacleFamily& fam = spec_.tentacles;
   float* free_s = state.data() + spec_.free_length_offset();
-  float* free_b = free_s + fam.n;
-  for (int k = 0; k < fam.n; ++k) {
-    const ZoneFreeLengths f = free_lengths_for(fam.curvature(k));
+  float* free_b = free_s + spec_.tentacles.n;
+  for (int k = 0; k < spec_.tentacles.n; ++k) {
+    const ZoneFreeLengths f = free_lengths_for(curvatures_[k]);
     free_s[k] = static_cast<float>(f.collision / spec_.zones.collision.length);
     free_b[k] = static_cast<float>(f.warning / spec_.zones.warning.length);
   }

@@ -57,6 +57,7 @@ class StateBuilder {
   void collect_near_edges(const GlobalPath& path, const Pose2& pose);
 
   StateSpec spec_;
+  std::vector<double> curvatures_;          // of the reference tentacles (eq. 2), computed once
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
   std::vector<double> sector_angle_, sector_cos_;  // each sector's centre beam direction
