@@ -117,10 +117,13 @@ void BM_Decide(benchmark::State& state, Route route) {
   env->scan(scan);
   planner->prepare(env->path());
   Decision d;
+  double calls = 0, driving = 0;
   measure_latency(state, [&] {
     d = planner->decide(scan, env->pose(), env->path(), 0.5, env->goal_s());
+    calls += 1, driving += d.reason == DecisionReason::driving;
     benchmark::DoNotOptimize(d.curvature);
   });
+  state.counters["driving_share"] = driving / calls;
   state.counters["shield_intervened"] = d.shield_intervened;
   state.counters["state_us"] = d.timings.state_us;
   state.counters["forward_us"] = d.timings.forward_us;
