@@ -67,6 +67,20 @@ TEST(TrainConfig, ValidationSuitesAreChosenByNameAndBelongToTheConfig) {
   EXPECT_FALSE(parse_train_config("run:\n  validation_suites: []\n", "e.yaml").ok());
 }
 
+// What a checkpoint compares: another scene mix is another run.
+TEST(TrainConfig, TheScenesBelongToTheConfig) {
+  auto plain = parse_train_config("seed: 3\n", "p.yaml");
+  auto moving = parse_train_config("seed: 3\nenv:\n  moving_probability: 0.5\n", "m.yaml");
+  auto mixed = parse_train_config(kMixture, "mix.yaml");
+  ASSERT_TRUE(plain.ok() && moving.ok() && mixed.ok());
+  EXPECT_EQ(plain->describe().find("scenes="), std::string::npos);  // default scenes add nothing
+  auto shipped = load_train_config(std::string(AGV_SOURCE_DIR) + "/trainer/configs/default.yaml");
+  ASSERT_TRUE(shipped.ok()) << shipped.status().to_string();
+  EXPECT_EQ(shipped->describe().find("scenes="), std::string::npos);  // so its runs' checkpoints still resume
+  EXPECT_NE(plain->describe(), moving->describe());
+  EXPECT_NE(moving->describe(), mixed->describe());
+}
+
 TEST(TrainConfig, EachKindIsDrawnInItsWeightsShare) {
   const std::vector<SceneKind> kinds{{3.0, {}, {}}, {1.0, {}, {}}};
   EXPECT_EQ(pick_scene_kind(kinds, 0.0), 0u);

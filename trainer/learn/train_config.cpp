@@ -11,6 +11,27 @@
 
 namespace agv::learn {
 
+namespace {
+
+// The scene keys of every kind (kSceneKeys below), maps by their size and
+// wall count: what a checkpoint's run trained on.
+std::string describe_scenes(const std::vector<SceneKind>& kinds) {
+  std::ostringstream o;
+  for (const SceneKind& k : kinds) {
+    const sim::RandomScenarioConfig& c = k.scenes;
+    o << "{w=" << k.weight << ",obstacles=" << c.obstacles_min << "-" << c.obstacles_max << ",curve=" << c.curve_probability
+      << ",moving=" << c.moving_probability << ",agvs=" << c.other_agvs << ",planners=";
+    for (const std::string& p : c.other_agv_planners) o << p << "+";
+    o << ",same_way=" << c.same_way_probability << ",crossing=" << c.crossing_probability << ",cart=" << c.cart_probability
+      << ",maps=";
+    for (const auto& m : k.maps) o << m->map().width() << "x" << m->map().height() << "@" << m->map().resolution() << "/" << m->walls().size() << "+";
+    o << "}";
+  }
+  return o.str();
+}
+
+}  // namespace
+
 std::string TrainConfig::describe() const {
   std::ostringstream o;
   o << "seed=" << seed << ";algo=" << (learner.td3 ? "td3" : "ddpg") << ";envs=" << envs_per_worker << ";actor=";
@@ -21,7 +42,10 @@ std::string TrainConfig::describe() const {
     << ";batch=" << learner.batch_size << ";buffer=" << buffer_size << ";warmup=" << warmup_steps
     << ";ratio=" << inserts_per_update << ";reward=" << reward.w_tangent << "," << reward.w_normal << "," << reward.collision << ","
     << reward.w_zone << "," << reward.stop_cost << ";state=v" << state_version;
-  // Only when chosen, so that checkpoints written before the key resume.
+  // The scenes and the validation only when they differ from the defaults,
+  // so that checkpoints of default runs written before these keys resume.
+  if (const std::string scenes = describe_scenes(scene_kinds()); scenes != describe_scenes(TrainConfig{}.scene_kinds()))
+    o << ";scenes=" << scenes;
   if (!validation_suites.empty()) {
     o << ";validation=";
     for (const std::string& s : validation_suites) o << s << ",";
