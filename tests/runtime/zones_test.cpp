@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
+#include "agv/tentacles.hpp"
 #include "agv/zone_class.hpp"
 
 namespace agv {
@@ -117,7 +119,29 @@ TEST(ZonesProperty, ExactMatchesBruteForce) {
   EXPECT_GT(hits, 30);  // the layouts do exercise contacts
 }
 
-// The vectorized point version against a scalar atan2 reference.
+// The free length of `band` along curvature `kappa` against points, one by
+// one with atan2: the reference for the vectorized point version.
+double scalar_point_reference(double kappa, const Band& band, const std::vector<float>& xs, const std::vector<float>& ys) {
+  double best = band.length;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const Vec2 p{xs[i], ys[i]};
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    if (kappa == 0.0) {
+      if (std::abs(p.y) <= 0.5 * band.width && p.x >= 0 && p.x <= band.length) best = std::min(best, p.x);
+      continue;
+    }
+    const double R = 1.0 / std::abs(kappa);
+    const Vec2 q{p.x, kappa > 0 ? p.y : -p.y};
+    const double d = norm(q - Vec2{0, R});
+    if (d < R - 0.5 * band.width || d > R + 0.5 * band.width) continue;
+    double psi = std::atan2(q.x, R - q.y);
+    if (psi < 0) psi += 2 * M_PI;
+    if (psi * R <= band.length) best = std::min(best, psi * R);
+  }
+  return best;
+}
+
+// The vectorized point version against the scalar reference.
 TEST(ZonesProperty, PointCloudMatchesScalarReference) {
   std::mt19937 gen(7);
   std::uniform_real_distribution<float> u(-3.0f, 3.0f);
@@ -126,26 +150,37 @@ TEST(ZonesProperty, PointCloudMatchesScalarReference) {
   const ZoneConfig z;
   for (double kappa : {0.0, 2.0, -2.0, 0.5, -0.8, 1.0 / 5.0}) {
     const ZoneFreeLengths f = free_lengths(kappa, z, xs, ys);
-    for (const Band* band : {&z.collision, &z.warning}) {
-      double best = band->length;
-      for (std::size_t i = 0; i < xs.size(); ++i) {
-        const Vec2 p{xs[i], ys[i]};
-        if (kappa == 0.0) {
-          if (std::abs(p.y) <= 0.5 * band->width && p.x >= 0 && p.x <= band->length) best = std::min(best, p.x);
-          continue;
-        }
-        const double R = 1.0 / std::abs(kappa);
-        const Vec2 q{p.x, kappa > 0 ? p.y : -p.y};
-        const double d = norm(q - Vec2{0, R});
-        if (d < R - 0.5 * band->width || d > R + 0.5 * band->width) continue;
-        double psi = std::atan2(q.x, R - q.y);
-        if (psi < 0) psi += 2 * M_PI;
-        if (psi * R <= band->length) best = std::min(best, psi * R);
-      }
-      const double got = band == &z.collision ? f.collision : f.warning;
-      EXPECT_NEAR(got, best, 2e-4) << "kappa " << kappa;
+    EXPECT_NEAR(f.collision, scalar_point_reference(kappa, z.collision, xs, ys), 2e-4) << "kappa " << kappa;
+    EXPECT_NEAR(f.warning, scalar_point_reference(kappa, z.warning, xs, ys), 2e-4) << "kappa " << kappa;
+  }
+}
+
+// Sparse scans, as a vehicle's are (a few returns among beams that see
+// nothing), so that the first contact often comes from one point alone: the
+// blocks the vectorized pass skips must never hold it. Every curvature of the
+// reference family and beyond, points anywhere within the zones' reach.
+TEST(ZonesProperty, SparseScansMatchTheScalarReference) {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<float> u(-3.6f, 3.6f), coin(0.0f, 1.0f);
+  const ZoneConfig z;
+  const TentacleFamily family{0.5, 1.6, 15};
+  std::vector<double> kappas{3.0, -3.0, 0.05, -0.05};
+  for (int k = 0; k < family.n; ++k) kappas.push_back(family.curvature(k));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int contacts = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<float> xs(360, nan), ys(360, nan);
+    for (int i = 0; i < 360; ++i)
+      if (coin(gen) < 0.01f) xs[i] = u(gen), ys[i] = u(gen);
+    for (double kappa : kappas) {
+      const ZoneFreeLengths f = free_lengths(kappa, z, xs, ys);
+      const double want_s = scalar_point_reference(kappa, z.collision, xs, ys), want_b = scalar_point_reference(kappa, z.warning, xs, ys);
+      ASSERT_NEAR(f.collision, want_s, 2e-4) << "trial " << trial << " kappa " << kappa;
+      ASSERT_NEAR(f.warning, want_b, 2e-4) << "trial " << trial << " kappa " << kappa;
+      contacts += want_b < z.warning.length;
     }
   }
+  EXPECT_GT(contacts, 1000);  // the scans do touch the zones, often
 }
 
 TEST(ZonesPoints, NonFinitePointsAreIgnored) {
