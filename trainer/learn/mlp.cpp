@@ -1,6 +1,7 @@
 #include "learn/mlp.hpp"
 
 #include <cblas.h>
+#include <malloc.h>
 
 #include <cmath>
 
@@ -10,13 +11,21 @@ namespace {
 // C = op(A) op(B) with OpenBLAS's single-precision GEMM (column-major, one
 // thread: the learner owns one core), resizing C. The batched products of the
 // learner are its hot path; OpenBLAS's AVX-512 kernels beat Eigen's here.
+//
+// Set up once: one thread, and freed memory kept in the process. A batch's
+// matrices (hundreds of KB each) are freed and allocated again every update;
+// glibc would return such memory to the kernel on each free and fault it in
+// again, zeroed, on the next use: measured, over 40 % of an update's time
+// went to page faults, trimming and zeroing.
 template <typename MA, typename MB>
 void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c) {
-  static const bool single_thread = [] {
+  static const bool set_up = [] {
     openblas_set_num_threads(1);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: 32 MiB
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     return true;
   }();
-  (void)single_thread;
+  (void)set_up;
   const int m = static_cast<int>(ta ? a.cols() : a.rows());
   const int k = static_cast<int>(ta ? a.rows() : a.cols());
   const int n = static_cast<int>(tb ? b.rows() : b.cols());
