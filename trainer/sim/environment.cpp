@@ -81,14 +81,14 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
 }
 
 std::span<const Segment> Environment::walls_near(Vec2 p, double radius, std::vector<Segment>& out) const {
+  const std::size_t first = out.size();
   if (!map_) {
     out.insert(out.end(), path_.edges().begin(), path_.edges().end());
-    return path_.edges();
+  } else {
+    wall_ids_.clear();
+    map_->walls_near(p, radius, wall_ids_);
+    for (const std::uint32_t i : wall_ids_) out.push_back(map_->walls()[i]);
   }
-  const std::size_t first = out.size();
-  wall_ids_.clear();
-  map_->walls_near(p, radius, wall_ids_);
-  for (const std::uint32_t i : wall_ids_) out.push_back(map_->walls()[i]);
   return std::span<const Segment>(out).subspan(first);
 }
 

@@ -134,7 +134,8 @@ class Environment {
   void record_agent_contacts();
   void gather_geometry();
   // The walls an AGV at `p` can see or touch: the aisle edges, or the map's
-  // walls within `radius` (the laser's range for seeing, the body's for touching).
+  // walls within `radius` (the laser's range for seeing, the body's for touching),
+  // appended to `out`; returns the appended part.
   std::span<const Segment> walls_near(Vec2 p, double radius, std::vector<Segment>& out) const;
   bool completed(const Pose2& before) const;
 
