@@ -146,10 +146,32 @@ struct ZoneKeys {
   bool straight;
   ArcBand arc;
   const Band& band;
+  Box bounds;  // holds the whole band (left-turn frame)
 
-  ZoneKeys(double curvature, const Band& b) : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b) {}
+  ZoneKeys(double curvature, const Band& b)
+      : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b), bounds(band_bounds()) {}
   double of(const Segment& mirrored) const { return straight ? segment_straight(band, mirrored) : segment_arc_key(arc, mirrored); }
   double length(double key) const { return straight ? std::min(key, band.length) : arc.length_from_key(key, band); }
+  // False only when the segment's bounding box misses the band's: then it
+  // cannot touch the band (a cheap test before the exact one).
+  bool may_touch(const Segment& m) const {
+    return std::max(m.a.x, m.b.x) >= bounds.x_min && std::min(m.a.x, m.b.x) <= bounds.x_max &&
+           std::max(m.a.y, m.b.y) >= bounds.y_min && std::min(m.a.y, m.b.y) <= bounds.y_max;
+  }
+
+ private:
+  // Without trigonometry: the arc's points (R sin psi, R (1 - cos psi)) for
+  // psi in [0, phi] have x in [0, min(R, L)] while phi < pi/2, x >= 0 while
+  // phi <= pi, |x| <= R, and y in [0, min(2R, L^2 / 2R)] (as
+  // 1 - cos psi <= psi^2 / 2); the band lies within W/2 of its arc (a
+  // millimetre more covers rounding). A straight band is its own box.
+  Box band_bounds() const {
+    const double grow = 0.5 * band.width + 1e-3;
+    if (straight) return {-1e-3, band.length + 1e-3, -grow, grow};
+    const double R = arc.radius, L = arc.phi_max * R, phi = arc.phi_max;
+    const double x_lo = phi <= M_PI ? 0.0 : -R, x_hi = phi < 0.5 * M_PI ? std::min(R, L) : R;
+    return {x_lo - grow, x_hi + grow, -grow, std::min(2.0 * R, L * L / (2.0 * R)) + grow};
+  }
 };
 
 }  // namespace
@@ -246,6 +268,7 @@ ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::spa
   double key_s = points.collision, key_b = points.warning;
   for (const Segment& e : edges) {
     const Segment m{mirror_if_right(curvature, e.a), mirror_if_right(curvature, e.b)};
+    if (!b.may_touch(m)) continue;  // nor D_s, which lies inside D_b
     // D_s lies inside D_b (ZoneConfig::validate), so an edge touches D_s no
     // earlier than D_b: one whose D_b contact is no earlier than the first
     // D_s contact so far changes neither, and most edges are such.
