@@ -121,11 +121,12 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
   lane_edges_.clear();
   edge_ids_.clear();
   path.edges_near(pose.position(), std::max(reach, seen), edge_ids_);
+  const BodyFrame frame(pose);
   for (const std::uint32_t i : edge_ids_) {
     const Segment& e = path.edges()[i];
     const double d = distance_to_segment(pose.position(), e);
     if (d > std::max(reach, seen)) continue;
-    const Segment body{to_body(pose, e.a), to_body(pose, e.b)};
+    const Segment body{frame.of(e.a), frame.of(e.b)};
     if (d <= reach) near_edges_.push_back(body);
     if (lane_returns_ && d <= seen) lane_edges_.push_back(body);
   }

@@ -93,9 +93,11 @@ TEST(SegmentGrid, EdgesNearMissNoWallWithinTheRadius) {
     path->edges_near(p, 3.0, ids);
     ASSERT_TRUE(std::is_sorted(ids.begin(), ids.end()));
     ASSERT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "each once";
-    for (std::uint32_t i = 0; i < path->edges().size(); ++i)
-      if (distance_to_segment(p, path->edges()[i]) <= 3.0)
+    for (std::uint32_t i = 0; i < path->edges().size(); ++i) {
+      if (distance_to_segment(p, path->edges()[i]) <= 3.0) {
         ASSERT_TRUE(std::binary_search(ids.begin(), ids.end(), i)) << "wall " << i << " is within 3 m of query " << q;
+      }
+    }
     ASSERT_LT(ids.size(), path->edges().size() / 4) << "a few near ones, not the whole route";
   }
 }

@@ -304,8 +304,10 @@ TEST(StateBuilderExact, FreeLengthsEqualTheBruteForceOverEveryWallAndReturn) {
         want.warning = std::min(want.warning, free_length(curvature, spec.zones.warning, b));
       }
       const ZoneFreeLengths got = builder.free_lengths_for(curvature);
-      ASSERT_DOUBLE_EQ(got.collision, want.collision) << "pose " << q << " curvature " << curvature;
-      ASSERT_DOUBLE_EQ(got.warning, want.warning) << "pose " << q << " curvature " << curvature;
+      // Equal but for rounding: the walls reach the builder through its own
+      // transform into the body frame (a pruned wall would be centimetres off).
+      ASSERT_NEAR(got.collision, want.collision, 1e-12) << "pose " << q << " curvature " << curvature;
+      ASSERT_NEAR(got.warning, want.warning, 1e-12) << "pose " << q << " curvature " << curvature;
     }
   }
 }

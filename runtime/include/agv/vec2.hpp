@@ -29,12 +29,20 @@ struct Pose2 {
   Vec2 heading() const { return {std::cos(theta), std::sin(theta)}; }
 };
 
+// The body frame of a pose, its rotation worked out once: for taking many
+// world points into it.
+struct BodyFrame {
+  explicit BodyFrame(const Pose2& pose) : origin(pose.position()), c(std::cos(pose.theta)), s(std::sin(pose.theta)) {}
+  Vec2 of(Vec2 p) const {
+    const double dx = p.x - origin.x, dy = p.y - origin.y;
+    return {c * dx + s * dy, -s * dx + c * dy};
+  }
+  Vec2 origin;
+  double c, s;
+};
+
 // World point -> body frame of `pose`.
-inline Vec2 to_body(const Pose2& pose, Vec2 p) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  const double dx = p.x - pose.x, dy = p.y - pose.y;
-  return {c * dx + s * dy, -s * dx + c * dy};
-}
+inline Vec2 to_body(const Pose2& pose, Vec2 p) { return BodyFrame(pose).of(p); }
 
 // Body point of `pose` -> world frame.
 inline Vec2 to_world(const Pose2& pose, Vec2 p) {
