@@ -328,7 +328,7 @@ TEST(AgvSim, AMovingSceneBecomesAVideo) {
 
 TEST(AgvHelp, EverySubcommandHasHelp) {
   for (const char* sub : {"sim", "replay", "drive", "bench", "onnx", "onnx check", "onnx run", "onnx stamp", "train", "eval", "keygen", "push", "vehicle",
-                          "fleet", "worker", "figures"}) {
+                          "fleet", "worker", "figures", "curves"}) {
     const CommandResult r = agv(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("--"), std::string::npos) << sub;

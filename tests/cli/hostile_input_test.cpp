@@ -28,6 +28,15 @@ fs::path fresh(const std::string& name) {
   return d;
 }
 
+// "s3.yaml" from ("s", 3, ".yaml"), appended piece by piece (GCC 12 warns,
+// wrongly, of overlapping copies for "literal" + std::string temporaries).
+std::string numbered(const char* prefix, std::size_t i, const char* suffix) {
+  std::string name(prefix);
+  name += std::to_string(i);
+  name += suffix;
+  return name;
+}
+
 std::string write(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
@@ -120,7 +129,7 @@ TEST(HostileScenario, EveryBadScenarioIsOneClearLineAndExitTwo) {
       {"\x01\x02\x03 not yaml: [", "scenario"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    const std::string file = write(d / ("s" + std::to_string(i) + ".yaml"), cases[i].first);
+    const std::string file = write(d / numbered("s", i, ".yaml"), cases[i].first);
     expect_refused(agv_exec({"sim", "--scenario", file, "--policy", "straight"}), 2, cases[i].second, "scenario " + std::to_string(i));
   }
   expect_refused(agv_exec({"sim", "--scenario", "/dev/zero"}), 2, "is not a regular file", "/dev/zero");
@@ -149,7 +158,7 @@ TEST(HostileMap, EveryBadMapIsOneClearLineAndExitTwo) {
       {"\x01\x02 not yaml: [", "map"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    const std::string file = write(d / ("m" + std::to_string(i) + ".yaml"), cases[i].first);
+    const std::string file = write(d / numbered("m", i, ".yaml"), cases[i].first);
     expect_refused(agv_exec({"eval", "--map", file, "--planner", "tentacle-rule", "--episodes", "2"}), 2, cases[i].second,
                    "map " + std::to_string(i));
   }
@@ -247,7 +256,7 @@ TEST(HostilePush, VersionsAreBoundedAndNothingDeliveredIsNotSuccess) {
 
 TEST(HostileCli, NamesAreEscapedAndCutAndSubcommandsListed) {
   const CommandResult unknown = agv_exec({"frobnicate"});
-  expect_refused(unknown, 2, "unknown subcommand 'frobnicate' (known: sim, bench, onnx, train, eval, keygen, push, vehicle, fleet, worker, figures, replay, drive)", "unknown subcommand");
+  expect_refused(unknown, 2, "unknown subcommand 'frobnicate' (known: sim, bench, onnx, train, eval, keygen, push, vehicle, fleet, worker, figures, curves, replay, drive)", "unknown subcommand");
   const CommandResult esc = agv_exec({"sim", "--scenario", "evil\x1b[2Jname"});
   expect_refused(esc, 2, "evil\\x1b[2Jname", "escape characters");
   const CommandResult longname = agv_exec({"sim", "--scenario", std::string(100000, 'a')});
