@@ -249,14 +249,20 @@ struct PointKeys {
   return {best_s, best_b};
 }
 
+#if defined(__x86_64__)
 __attribute__((target("avx512f"))) PointKeys point_keys_avx512(double curvature, const ZoneConfig& zones, std::span<const float> xs,
                                                               std::span<const float> ys) {
   return point_keys_body(curvature, zones, xs, ys);
 }
+#endif
 
+// The same pass compiled for AVX-512F too, taken when the CPU has it.
 PointKeys point_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys) {
+#if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  return avx512 ? point_keys_avx512(curvature, zones, xs, ys) : point_keys_body(curvature, zones, xs, ys);
+  if (avx512) return point_keys_avx512(curvature, zones, xs, ys);
+#endif
+  return point_keys_body(curvature, zones, xs, ys);
 }
 
 }  // namespace
