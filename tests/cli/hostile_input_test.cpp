@@ -105,6 +105,10 @@ TEST(HostileConfig, EveryBadConfigIsOneClearLineAndExitTwo) {
     EXPECT_FALSE(fs::exists(d / "run" / "checkpoint.bin")) << c.name << ": a refused config must not start a run";
   }
   expect_refused(agv_exec({"train", "--config", "/dev/zero", "--out", (d / "run").string()}), 2, "is not a regular file", "/dev/zero");
+  expect_refused(agv_exec({"train", "--out", (d / "run").string(), "--validation-suites", "random-statc"}), 2, "random-statc not in",
+                 "a misspelt validation suite");
+  expect_refused(agv_exec({"train", "--out", (d / "run").string(), "--until-success", "1.5"}), 2, "--until-success", "a target above 1");
+  EXPECT_FALSE(fs::exists(d / "run" / "checkpoint.bin")) << "a refused command line must not start a run";
 }
 
 TEST(HostileScenario, EveryBadScenarioIsOneClearLineAndExitTwo) {
