@@ -1,6 +1,8 @@
 #include "viz/validation_curves.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
