@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -209,6 +210,69 @@ TEST(AgvEval, AllPlannersOnASuiteKeyedByPlanner) {
   EXPECT_EQ(row.rfind("narrow-passage,tentacle-rule,5,", 0), 0u) << row;
   EXPECT_EQ(agv("eval --suite nowhere").exit_code, 2);
   EXPECT_EQ(agv("eval --model /etc/hostname").exit_code, 2);
+}
+
+// The fields of a CSV line (the episodes CSV quotes nothing: no field holds a comma).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
+  const std::string csv = std::string(AGV_TEST_TMP) + "/episodes.csv";
+  const CommandResult r = agv("eval --planner all --suite random-dynamic --episodes 6 --seed 1 --json --episodes-csv " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  ASSERT_EQ(header, "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m");
+  std::map<std::string, int> successes, rows;
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(in, line);) {
+    const auto f = csv_fields(line);
+    ASSERT_EQ(f.size(), 13u) << line;
+    EXPECT_EQ(f[0], "random-dynamic");
+    EXPECT_EQ(f[2], std::to_string(rows[f[1]]++)) << "episodes in scenario order: " << line;
+    EXPECT_TRUE(f[4] == "success" || f[4] == "collision" || f[4] == "edge" || f[4] == "timeout") << line;
+    EXPECT_EQ(f[4] == "collision" || f[4] == "edge", !f[5].empty()) << "a contact is named exactly when one ended the episode: " << line;
+    successes[f[1]] += f[4] == "success";
+    lines.push_back(f);
+  }
+  for (const char* p : {"drl", "drl+shield", "tentacle-rule", "apf"}) {
+    EXPECT_EQ(rows[p], 6) << p;
+    EXPECT_DOUBLE_EQ(summary[p]["success_rate"].get<double>(), successes[p] / 6.0) << p;
+  }
+  // --pick runs one row's scenario again: the same outcome after the same steps.
+  for (const auto& f : lines) {
+    if (f[1] != "drl+shield") continue;
+    const CommandResult one = agv("eval --planner drl+shield --suite random-dynamic --episodes 6 --seed 1 --json --pick " + f[2]);
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const auto j = nlohmann::json::parse(one.out);
+    EXPECT_EQ(j["outcome"], f[4]) << f[2];
+    EXPECT_EQ(std::to_string(j["steps"].get<int>()), f[7]) << f[2];
+  }
+  const CommandResult beyond = agv("eval --suite random-dynamic --episodes 6 --pick 6");
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_NE(beyond.err.find("the suite has 6 scenarios (0..5)"), std::string::npos) << beyond.err;
+}
+
+TEST(AgvEval, AVideoOfOneEpisodeOfOnePlanner) {
+  const std::string video = std::string(AGV_TEST_TMP) + "/eval.avi";
+  std::filesystem::remove(video);
+  const CommandResult all = agv("eval --planner all --suite paper-straight --video " + video);
+  EXPECT_EQ(all.exit_code, 2);
+  EXPECT_NE(all.err.find("--video needs one scenario"), std::string::npos) << all.err;
+  EXPECT_FALSE(std::filesystem::exists(video));
+  ASSERT_EQ(agv("eval --planner tentacle-rule --suite random-dynamic --episodes 4 --pick 2 --video " + video).exit_code, 0);
+  std::ifstream in(video, std::ios::binary);
+  std::string riff(4, '\0');
+  in.read(riff.data(), 4);
+  EXPECT_EQ(riff, "RIFF");
+  EXPECT_GT(std::filesystem::file_size(video), 10000u);
 }
 
 TEST(AgvFigures, AFolderNameWithQuotesAndSemicolonsIsJustAName) {

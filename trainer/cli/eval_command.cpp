@@ -23,8 +23,9 @@ namespace {
 
 struct EvalArgs {
   std::string model = files::data_path("models/agv_actor.onnx");
-  std::string scenario, suite, map, planner = "drl", csv, png;
+  std::string scenario, suite, map, planner = "drl", csv, episodes_csv, png, video;
   int episodes = -1;
+  int pick = -1;  // only this scenario of the suite
   std::uint64_t seed = 1;
   bool json = false, shield = false, straight = false, markdown = false;
 };
@@ -62,6 +63,22 @@ const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_ra
                           "mean_path_length_ratio", "mean_max_lateral_m", "mean_rms_lateral_m", "mean_min_clearance_m",
                           "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us",
                           "agents_arrival_rate", "agents_contact_rate"};
+
+// One row per episode and planner: which scenario failed, how, and what stood
+// nearest at the end (a timeout's reason), to pick one for --pick --video.
+std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenario>& scenarios,
+                         const std::vector<std::pair<std::string, std::vector<eval::EpisodeMetrics>>>& per_planner) {
+  std::ostringstream csv;
+  csv << "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m\n";
+  for (const auto& [planner, episodes] : per_planner)
+    for (std::size_t i = 0; i < episodes.size(); ++i) {
+      const eval::EpisodeMetrics& e = episodes[i];
+      csv << suite << "," << planner << "," << i << "," << scenarios[i].name << "," << sim::to_string(e.outcome) << ","
+          << e.contact_with << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
+          << e.rms_lateral << "," << e.nearest_at_end << "," << json_number(e.gap_at_end) << "\n";
+    }
+  return csv.str();
+}
 
 void print_markdown(const std::string& suite, const std::vector<std::pair<std::string, nlohmann::json>>& rows) {
   std::printf("suite %s, %d episodes per planner\n\n", suite.c_str(), rows.empty() ? 0 : rows[0].second["episodes"].get<int>());
@@ -106,6 +123,13 @@ int run_eval(const EvalArgs& a) {
     if (!s.ok()) return fail(s.status());
     scenarios = std::move(s).value();
   }
+  if (a.pick >= 0) {
+    if (a.pick >= static_cast<int>(scenarios.size()))
+      return fail({StatusCode::invalid_argument, "--pick " + std::to_string(a.pick) + ": the suite has " + std::to_string(scenarios.size()) +
+                                                     " scenarios (0.." + std::to_string(scenarios.size() - 1) + ")"});
+    scenarios = {scenarios[static_cast<std::size_t>(a.pick)]};
+    suite += " #" + std::to_string(a.pick);
+  }
   std::vector<std::string> planners;
   if (a.planner == "all") planners = eval::planner_names();
   else planners.push_back(a.shield && a.planner == "drl" ? "drl+shield" : a.planner);
@@ -118,21 +142,33 @@ int run_eval(const EvalArgs& a) {
     }
 
   const bool single = scenarios.size() == 1;
+  if (!a.video.empty() && (!single || planners.size() != 1))
+    return fail({StatusCode::invalid_argument, "--video needs one scenario (--scenario, or --suite with --pick) and one planner"});
   std::vector<std::pair<std::string, nlohmann::json>> rows;
+  std::vector<std::pair<std::string, std::vector<eval::EpisodeMetrics>>> per_planner;
   std::vector<viz::TrajectoryLayer> layers;
   std::vector<eval::FanSnapshot> fans;
+  std::vector<eval::SceneFrame> frames;
   for (std::size_t i = 0; i < planners.size(); ++i) {
     auto factory = eval::planner_factory(planners[i], model);
     if (!factory.ok()) return fail(factory.status());
     std::vector<eval::EpisodeRecord> records;
-    auto summary = eval::evaluate(*factory, scenarios, {}, single ? &records : nullptr, {.fan_every = single ? 30 : 0});
+    auto summary = eval::evaluate(*factory, scenarios, {}, single ? &records : nullptr,
+                                  {.fan_every = single ? 30 : 0, .record_frames = single && (!a.video.empty() || !a.png.empty())});
     if (!summary.ok()) return fail(summary.status());
+    if (!a.video.empty()) {
+      auto env = sim::Environment::create(scenarios[0], {});
+      if (!env.ok()) return fail(env.status());
+      const std::string title = scenarios[0].name + "  planner " + planners[i] + "  outcome " + sim::to_string(records[0].outcome);
+      if (Status s = viz::write_video(a.video, *env, records[0], {60.0, title}); !s.ok()) return fail(s);
+    }
+    per_planner.emplace_back(planners[i], summary->per_episode);
     nlohmann::json j = summary_json(*summary);
     if (single) {
       const nlohmann::json episode = to_json(records[0], false);
       for (const auto& [k, v] : episode.items()) j[k] = v;
       layers.push_back({planners[i], records[0].trajectory, viz::layer_color(static_cast<int>(i))});
-      if (fans.empty()) fans = records[0].fans;
+      if (fans.empty()) fans = records[0].fans, frames = records[0].frames;  // the movers as the first planner met them
     }
     rows.emplace_back(planners[i], j);
   }
@@ -141,7 +177,7 @@ int run_eval(const EvalArgs& a) {
     if (!single) return fail({StatusCode::invalid_argument, "--png needs a single-scenario suite"});
     auto env = sim::Environment::create(scenarios[0], {});
     if (!env.ok()) return fail(env.status());
-    const cv::Mat img = viz::render_scene(*env, layers, fans, {90.0, scenarios[0].name + "  (tentacle fan: " + planners[0] + ")"});
+    const cv::Mat img = viz::render_scene(*env, layers, fans, {90.0, scenarios[0].name + "  (tentacle fan: " + planners[0] + ")"}, frames);
     if (Status s = viz::write_png(a.png, img); !s.ok()) return fail(s);
   }
   if (!a.csv.empty()) {
@@ -156,6 +192,8 @@ int run_eval(const EvalArgs& a) {
     }
     if (Status s = files::write_file_atomic(a.csv, csv.str()); !s.ok()) return fail(s);
   }
+  if (!a.episodes_csv.empty())
+    if (Status s = files::write_file_atomic(a.episodes_csv, episodes_csv(suite, scenarios, per_planner)); !s.ok()) return fail(s);
   if (a.json) {
     if (rows.size() == 1) {
       nlohmann::json j = rows[0].second;
@@ -191,6 +229,10 @@ Runner add_eval_command(CLI::App& app) {
   sub->add_flag("--straight", args->straight, "--scenario random: straight aisles only");
   sub->add_option("--png", args->png, "Picture of a single-scenario suite with every planner's trajectory");
   sub->add_option("--csv", args->csv, "Also write the metrics to this CSV file");
+  sub->add_option("--episodes-csv", args->episodes_csv, "Also write one row per episode and planner (outcome, contact, what stood nearest at the end)");
+  sub->add_option("--pick", args->pick, "Only scenario I of the suite (0-based, the episodes CSV's 'episode'): then --png and --video apply")
+      ->check(CLI::Range(0, 999999));
+  sub->add_option("--video", args->video, "With one scenario and one planner: write the episode as a video (.avi, MJPG, 10 frames per second)");
   sub->add_flag("--json", args->json, "Print JSON (one planner: its object; several: an object keyed by planner)");
   return [args] { return run_eval(*args); };
 }

@@ -50,6 +50,7 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
     const auto i = static_cast<std::size_t>(rec.contact->index);
     m.static_collision = i < obstacles.size() && !obstacles[i].motion.moves();
   }
+  if (rec.contact) m.contact_with = (m.static_collision || rec.contact->kind != sim::Contact::Kind::obstacle ? "" : "moving ") + rec.contact->with;
   m.at_fault_collision = rec.outcome == sim::Outcome::collision && rec.contact && rec.contact->ego_at_fault;
   m.agents_driven = rec.agents_driven, m.agents_arrived = rec.agents_arrived, m.agents_with_contact = rec.agents_with_contact;
   double jerk2 = 0.0;
@@ -78,6 +79,21 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
     }
   }
   return m;
+}
+
+void note_nearest_at_end(const sim::Environment& last, EpisodeMetrics& m) {
+  const Vec2 ego = last.pose().position();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < last.obstacles().size(); ++i) {
+    const sim::MovingCircle& o = last.obstacles()[i];
+    const double gap = norm(o.circle.center - ego) - o.circle.radius;
+    if (gap < best) best = gap, m.nearest_at_end = (o.motion.moves() ? "moving obstacle " : "obstacle ") + std::to_string(i);
+  }
+  for (std::size_t i = 0; i < last.other_agvs().size(); ++i) {
+    const double gap = norm(last.other_agvs()[i].pose.position() - ego);
+    if (gap < best) best = gap, m.nearest_at_end = "agv " + std::to_string(i);
+  }
+  if (std::isfinite(best)) m.gap_at_end = best;
 }
 
 namespace {
@@ -181,10 +197,13 @@ Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector
     StateBuilder builder(spec);
     EpisodeRecord rec = run_episode(*env, **policy, builder, opts);
     episodes.push_back(measure(initial, rec));
+    note_nearest_at_end(*env, episodes.back());
     decisions.insert(decisions.end(), rec.decision_us.begin(), rec.decision_us.end());
     if (records) records->push_back(std::move(rec));
   }
-  return summarize(episodes, std::move(decisions));
+  EvalSummary summary = summarize(episodes, std::move(decisions));
+  summary.per_episode = std::move(episodes);
+  return summary;
 }
 
 Result<EvalSummary> evaluate_model(const std::shared_ptr<const CompiledModel>& model, const std::vector<sim::Scenario>& scenarios,

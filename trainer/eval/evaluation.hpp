@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "agv/planner.hpp"
@@ -41,9 +42,16 @@ struct EpisodeMetrics {
   bool at_fault_collision = false;  // a collision the ego caused (not hit while standing or moving away)
   double reward = 0.0;
   int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;  // the other AGVs that drive themselves
+  std::string contact_with;  // what the ego touched first ("obstacle 2", "agv 0", "edge", "wall"), or empty
+  // What was nearest the ego when the episode ended, and how far (centre to
+  // centre less an obstacle's radius): why a timeout stood still.
+  std::string nearest_at_end;
+  double gap_at_end = NAN;  // [m]
 };
 
 EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec);
+// Sets m.nearest_at_end and m.gap_at_end from the episode's last state.
+void note_nearest_at_end(const sim::Environment& last, EpisodeMetrics& m);
 
 struct EvalSummary {
   int episodes = 0;
@@ -58,6 +66,7 @@ struct EvalSummary {
   // share that reached its path end by the end of the episode, and the share
   // that touched anything.
   double agents_arrival_rate = NAN, agents_contact_rate = NAN;
+  std::vector<EpisodeMetrics> per_episode;  // filled by evaluate(), in scenario order
 };
 
 EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<double> decision_us = {});
