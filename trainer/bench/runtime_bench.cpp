@@ -78,11 +78,12 @@ void BM_EigenBaseline(benchmark::State& state, std::vector<int> sizes) {
 // radius 5 m), whose surroundings at the AGV are the straight one's.
 enum class Route { straight, turn, long_route };
 
-sim::Scenario decide_scene(Route route) {
+Result<sim::Scenario> decide_scene(Route route) {
   auto sc = sim::load_scenario(files::data_path(route == Route::turn ? "scenarios/paper-turn.yaml" : "scenarios/paper-straight.yaml"));
+  if (!sc.ok()) return sc.status();
   if (route == Route::long_route)
     for (int i = 0; i < 255; ++i) sc->path.push_back(sim::PathArc{5.0, i % 2 == 0 ? 90.0 : -90.0});
-  return *sc;
+  return sc;
 }
 
 // decide() 1.5 m into the scene, with the shipped model when it is there and
@@ -107,7 +108,12 @@ void BM_Decide(benchmark::State& state, Route route) {
     state.SkipWithError(planner.status().to_string().c_str());
     return;
   }
-  auto env = sim::Environment::create(decide_scene(route), {});
+  auto scene = decide_scene(route);
+  if (!scene.ok()) {  // the shipped scenarios are not where this binary looks (AGV_DATA_DIR)
+    state.SkipWithError(scene.status().to_string().c_str());
+    return;
+  }
+  auto env = sim::Environment::create(*scene, {});
   if (!env.ok()) {
     state.SkipWithError(env.status().to_string().c_str());
     return;
