@@ -10,12 +10,6 @@ namespace {
 
 float clampf(double v, double lo, double hi) { return static_cast<float>(std::clamp(v, lo, hi)); }
 
-// The least float >= v: for a float r, r >= float_at_least(v) exactly when r >= v.
-float float_at_least(double v) {
-  const float f = static_cast<float>(v);
-  return f < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
-}
-
 }  // namespace
 
 StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
@@ -61,12 +55,10 @@ void StateBuilder::prepare(const GlobalPath& path) {
 
 void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float> sector_min) {
   // Sector by sector (each sector's beams are consecutive), in branch-free
-  // loops the compiler vectorizes. A reading r is unknown when !(r >= min)
-  // (NaN or too short), no return when r >= max, else a hit: classify_range
-  // with float thresholds that decide every float reading as it does.
+  // loops the compiler vectorizes; readings as laser_scan.hpp reads them.
   const LaserConfig& laser = spec_.laser;
   const float* r = ranges.data();
-  const float lo = float_at_least(laser.range_min), hi = float_at_least(laser.range_max);
+  const RangeLimits limits(laser);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inv_max = static_cast<float>(1.0 / laser.range_max);
   const float mx = static_cast<float>(laser.mount.x), my = static_cast<float>(laser.mount.y);
   blind_sectors_ = 0;
@@ -76,14 +68,14 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
     // obstacles at range_min.
     int unknown = 0;
 #pragma omp simd reduction(+ : unknown)
-    for (int i = first; i < end; ++i) unknown += !(r[i] >= lo);
+    for (int i = first; i < end; ++i) unknown += limits.unknown(r[i]);
     const bool blind = unknown > laser.blind_share * sector_beams_[k];
     blind_sectors_ += blind;
     const float unknown_at = blind ? static_cast<float>(laser.range_min) : nan;
     float m = 1.0f;
 #pragma omp simd reduction(min : m)
     for (int i = first; i < end; ++i) {
-      const float range = !(r[i] >= lo) ? unknown_at : (r[i] >= hi ? nan : r[i]);
+      const float range = limits.unknown(r[i]) ? unknown_at : (limits.no_return(r[i]) ? nan : r[i]);
       xs_[i] = mx + range * beam_cos_[i];
       ys_[i] = my + range * beam_sin_[i];
       const float normalized = range == range ? range * inv_max : 1.0f;  // NaN: no return, the sector's far end

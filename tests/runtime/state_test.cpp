@@ -275,6 +275,27 @@ namespace {
 // return taken one by one, with no pruning: on a turn, from many poses, for
 // tentacles of every curvature (the pruning by the near-wall grid, the
 // annulus bound and the D_s-inside-D_b skip must change nothing).
+TEST(RangeLimits, FloatLimitsReadEveryFloatAsTheDoubleLimitsDo) {
+  LaserConfig cfg;
+  for (const double range_min : {0.05, 0.7, 0.9}) {  // floats above and below the double limit
+    cfg.range_min = range_min, cfg.range_max = 8.0 + range_min;
+    const RangeLimits limits(cfg);
+    for (const double limit : {cfg.range_min, cfg.range_max}) {
+      float r = static_cast<float>(limit);
+      for (int i = 0; i < 8; ++i) r = std::nextafter(r, 0.0f);
+      for (int i = 0; i < 16; ++i, r = std::nextafter(r, 100.0f)) {
+        EXPECT_EQ(limits.unknown(r), !(static_cast<double>(r) >= cfg.range_min)) << r;
+        if (!limits.unknown(r)) {
+          EXPECT_EQ(limits.no_return(r), static_cast<double>(r) >= cfg.range_max) << r;
+        }
+      }
+    }
+    EXPECT_TRUE(limits.unknown(std::numeric_limits<float>::quiet_NaN()));
+    EXPECT_TRUE(limits.unknown(-1.0f));
+    EXPECT_TRUE(limits.no_return(std::numeric_limits<float>::infinity()));
+  }
+}
+
 TEST(StateBuilderExact, FreeLengthsEqualTheBruteForceOverEveryWallAndReturn) {
   std::vector<Vec2> pts{{0, 0}, {4, 0}};
   for (int i = 1; i <= 60; ++i) pts.push_back({4 + 3 * std::sin(i * M_PI / 120), 3 - 3 * std::cos(i * M_PI / 120)});

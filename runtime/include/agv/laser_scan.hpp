@@ -42,13 +42,22 @@ struct LaserConfig {
 // sector's beams are invalid, the sector is blind and each of them is read as
 // an obstacle at range_min (unknown is occupied), so a broken sensor makes the
 // AGV cautious rather than blind.
-enum class BeamReading { hit, no_return, unknown };
+//
+// The limits as floats, so that a scan is read in float without a conversion
+// per beam: for every float r, r >= lo exactly when r >= range_min (and hi
+// likewise for range_max).
+struct RangeLimits {
+  float lo, hi;
+  explicit RangeLimits(const LaserConfig& cfg) : lo(float_at_least(cfg.range_min)), hi(float_at_least(cfg.range_max)) {}
+  bool unknown(float r) const { return !(r >= lo); }  // NaN too
+  bool no_return(float r) const { return r >= hi; }   // of a reading that is not unknown
 
-inline BeamReading classify_range(float r, const LaserConfig& cfg) {
-  if (std::isnan(r) || r < cfg.range_min) return BeamReading::unknown;
-  if (r >= cfg.range_max) return BeamReading::no_return;
-  return BeamReading::hit;
-}
+  // The least float >= v.
+  static float float_at_least(double v) {
+    const float f = static_cast<float>(v);
+    return f < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+  }
+};
 
 // Where a real scanner sits on the body and what it measures: the fixed part
 // of its sensor_msgs/LaserScan messages.
