@@ -199,23 +199,24 @@ double free_length(double curvature, const Band& band, const Segment& edge) {
 
 namespace {
 
-// The keys (ZoneKeys) of both zones' first contacts with a cloud of points, in
-// one branch-free pass written so the compiler vectorizes it (omp simd
-// min-reductions; NaN points fail every comparison and drop out as +inf).
+// The keys of both zones' first contacts (D_s: zs, D_b: zb, built once per
+// call of free_lengths) with a cloud of points, in one branch-free pass
+// written so the compiler vectorizes it (omp simd min-reductions; NaN points
+// fail every comparison and drop out as +inf).
 struct PointKeys {
   float collision, warning;
 };
-[[gnu::always_inline]] inline PointKeys point_keys_body(double curvature, const ZoneConfig& zones, std::span<const float> xs,
-                                                        std::span<const float> ys) {
+[[gnu::always_inline]] inline PointKeys point_keys_body(double curvature, const ZoneKeys& zs, const ZoneKeys& zb,
+                                                        std::span<const float> xs, std::span<const float> ys) {
   const std::size_t n = std::min(xs.size(), ys.size());
   const float* x = xs.data();
   const float* y = ys.data();
   const float inf = std::numeric_limits<float>::infinity();
   float best_s = inf, best_b = inf;
 
-  if (std::abs(curvature) < kStraight) {
-    const float hs = static_cast<float>(0.5 * zones.collision.width), ls = static_cast<float>(zones.collision.length);
-    const float hb = static_cast<float>(0.5 * zones.warning.width), lb = static_cast<float>(zones.warning.length);
+  if (zs.straight) {
+    const float hs = static_cast<float>(0.5 * zs.band.width), ls = static_cast<float>(zs.band.length);
+    const float hb = static_cast<float>(0.5 * zb.band.width), lb = static_cast<float>(zb.band.length);
 #pragma omp simd reduction(min : best_s, best_b)
     for (std::size_t i = 0; i < n; ++i) {
       const float ay = std::fabs(y[i]);
@@ -230,7 +231,7 @@ struct PointKeys {
 
   // Relative to the turn centre C = (0, R), rotated so that the start point o
   // has angle 0: (X, Y) = (R - y, x) for a left turn, y mirrored for a right.
-  const ArcBand arc_s(std::abs(curvature), zones.collision), arc_b(std::abs(curvature), zones.warning);
+  const ArcBand &arc_s = zs.arc, &arc_b = zb.arc;
   const float radius = static_cast<float>(arc_s.radius);
   const float sign = curvature < 0 ? -1.0f : 1.0f;
   const float a2s = static_cast<float>(arc_s.inner * arc_s.inner), b2s = static_cast<float>(arc_s.outer * arc_s.outer);
@@ -250,19 +251,19 @@ struct PointKeys {
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx512f"))) PointKeys point_keys_avx512(double curvature, const ZoneConfig& zones, std::span<const float> xs,
-                                                              std::span<const float> ys) {
-  return point_keys_body(curvature, zones, xs, ys);
+__attribute__((target("avx512f"))) PointKeys point_keys_avx512(double curvature, const ZoneKeys& zs, const ZoneKeys& zb,
+                                                              std::span<const float> xs, std::span<const float> ys) {
+  return point_keys_body(curvature, zs, zb, xs, ys);
 }
 #endif
 
 // The same pass compiled for AVX-512F too, taken when the CPU has it.
-PointKeys point_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys) {
+PointKeys point_keys(double curvature, const ZoneKeys& zs, const ZoneKeys& zb, std::span<const float> xs, std::span<const float> ys) {
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512) return point_keys_avx512(curvature, zones, xs, ys);
+  if (avx512) return point_keys_avx512(curvature, zs, zb, xs, ys);
 #endif
-  return point_keys_body(curvature, zones, xs, ys);
+  return point_keys_body(curvature, zs, zb, xs, ys);
 }
 
 }  // namespace
@@ -270,7 +271,7 @@ PointKeys point_keys(double curvature, const ZoneConfig& zones, std::span<const 
 ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
                              std::span<const Segment> edges) {
   const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
-  const PointKeys points = point_keys(curvature, zones, xs, ys);
+  const PointKeys points = point_keys(curvature, s, b, xs, ys);
   double key_s = points.collision, key_b = points.warning;
   for (const Segment& e : edges) {
     const Segment m{mirror_if_right(curvature, e.a), mirror_if_right(curvature, e.b)};
