@@ -42,6 +42,7 @@ AGV_OP Vec set1(float x) { return _mm512_set1_ps(x); }
 AGV_OP Vec load(const float* p) { return _mm512_loadu_ps(p); }
 AGV_OP Vec load(const float* p, Mask m) { return _mm512_maskz_loadu_ps(m, p); }
 AGV_OP void store(float* p, Mask m, Vec v) { _mm512_mask_storeu_ps(p, m, v); }
+AGV_OP void store(float* p, Vec v) { _mm512_storeu_ps(p, v); }
 AGV_OP Vec fmadd(Vec a, Vec b, Vec c) { return _mm512_fmadd_ps(a, b, c); }
 AGV_OP float sum(Vec v) { return _mm512_reduce_add_ps(v); }
 AGV_OP Mask mask(int count) { return count >= 16 ? Mask(0xFFFF) : static_cast<Mask>((1u << count) - 1); }
@@ -58,6 +59,7 @@ AGV_OP Vec set1(float x) { return _mm256_set1_ps(x); }
 AGV_OP Vec load(const float* p) { return _mm256_loadu_ps(p); }
 AGV_OP Vec load(const float* p, Mask m) { return _mm256_maskload_ps(p, m); }
 AGV_OP void store(float* p, Mask m, Vec v) { _mm256_maskstore_ps(p, m, v); }
+AGV_OP void store(float* p, Vec v) { _mm256_storeu_ps(p, v); }
 AGV_OP Vec fmadd(Vec a, Vec b, Vec c) { return _mm256_fmadd_ps(a, b, c); }
 AGV_OP float sum(Vec v) {
   const __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));

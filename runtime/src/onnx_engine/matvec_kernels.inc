@@ -14,19 +14,28 @@ namespace AGV_KERNEL_NS {
 
 using namespace AGV_KERNEL_OPS;
 
-// Outputs [n0, n0 + kWidth V) (the last vector masked by `last`).
-template <int V>
+// Outputs [n0, n0 + kWidth V); unless Full, the last vector is masked by
+// `last`. Full blocks load without masks in the loop over k: a masked load
+// costs more than a plain one on some CPUs (AVX2's vmaskmovps on AMD Zen).
+template <int V, bool Full>
+__attribute__((target(AGV_KERNEL_TARGET), always_inline)) inline Vec load_v(const float* p, int v, Mask last) {
+  return Full || v < V - 1 ? load(p) : load(p, last);
+}
+
+template <int V, bool Full>
 __attribute__((target(AGV_KERNEL_TARGET))) void columns(const PackedMatVec& m, const float* x, float* y, int n0, Mask last) {
-  const Mask all = mask(kWidth);
   Vec acc[V];
-  for (int v = 0; v < V; ++v) acc[v] = m.b.empty() ? zero() : load(m.b.data() + n0 + kWidth * v, v == V - 1 ? last : all);
+  for (int v = 0; v < V; ++v) acc[v] = m.b.empty() ? zero() : load_v<V, Full>(m.b.data() + n0 + kWidth * v, v, last);
   const int height = std::min(m.block, m.N - n0);
   const float* col = m.w.data() + static_cast<std::size_t>(n0) * m.K;  // the block's first column
   for (int k = 0; k < m.K; ++k, col += height) {
     const Vec xk = set1(x[k]);
-    for (int v = 0; v < V; ++v) acc[v] = fmadd(xk, load(col + kWidth * v, v == V - 1 ? last : all), acc[v]);
+    for (int v = 0; v < V; ++v) acc[v] = fmadd(xk, load_v<V, Full>(col + kWidth * v, v, last), acc[v]);
   }
-  for (int v = 0; v < V; ++v) store(y + n0 + kWidth * v, v == V - 1 ? last : all, acc[v]);
+  for (int v = 0; v < V; ++v) {
+    if (Full || v < V - 1) store(y + n0 + kWidth * v, acc[v]);
+    else store(y + n0 + kWidth * v, last, acc[v]);
+  }
 }
 
 __attribute__((target(AGV_KERNEL_TARGET))) void by_rows(const PackedMatVec& m, const float* x, float* y) {
@@ -49,19 +58,19 @@ __attribute__((target(AGV_KERNEL_TARGET))) void by_rows(const PackedMatVec& m, c
 __attribute__((target(AGV_KERNEL_TARGET))) void run(const PackedMatVec& m, const float* x, float* y) {
   if (m.by_rows) return by_rows(m, x, y);
   int n0 = 0;
-  for (; n0 + 8 * kWidth <= m.N; n0 += 8 * kWidth) columns<8>(m, x, y, n0, mask(kWidth));
+  for (; n0 + 8 * kWidth <= m.N; n0 += 8 * kWidth) columns<8, true>(m, x, y, n0, mask(kWidth));
   const int rest = m.N - n0;
   if (rest == 0) return;
   const Mask last = mask(rest % kWidth == 0 ? kWidth : rest % kWidth);
   switch ((rest + kWidth - 1) / kWidth) {
-    case 1: return columns<1>(m, x, y, n0, last);
-    case 2: return columns<2>(m, x, y, n0, last);
-    case 3: return columns<3>(m, x, y, n0, last);
-    case 4: return columns<4>(m, x, y, n0, last);
-    case 5: return columns<5>(m, x, y, n0, last);
-    case 6: return columns<6>(m, x, y, n0, last);
-    case 7: return columns<7>(m, x, y, n0, last);
-    default: return columns<8>(m, x, y, n0, last);
+    case 1: return columns<1, false>(m, x, y, n0, last);
+    case 2: return columns<2, false>(m, x, y, n0, last);
+    case 3: return columns<3, false>(m, x, y, n0, last);
+    case 4: return columns<4, false>(m, x, y, n0, last);
+    case 5: return columns<5, false>(m, x, y, n0, last);
+    case 6: return columns<6, false>(m, x, y, n0, last);
+    case 7: return columns<7, false>(m, x, y, n0, last);
+    default: return columns<8, false>(m, x, y, n0, last);
   }
 }
 
