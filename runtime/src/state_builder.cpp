@@ -28,7 +28,6 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   for (int k = 0; k < spec_.tentacles.n; ++k) curvatures_.push_back(spec_.tentacles.curvature(k));
-  free_.resize(curvatures_.size());
   const int sectors = spec_.sectors;
   sector_beams_.assign(static_cast<std::size_t>(sectors), 0);
   for (int i = 0; i < n; ++i) {
@@ -126,9 +125,6 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
 }
 
 ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
-  if (built_)
-    for (std::size_t k = 0; k < curvatures_.size(); ++k)
-      if (curvatures_[k] == curvature) return free_[k];
   return free_lengths(curvature, spec_.zones, xs_, ys_, near_edges_);
 }
 
@@ -155,11 +151,10 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   float* free_s = state.data() + spec_.free_length_offset();
   float* free_b = free_s + spec_.tentacles.n;
   for (int k = 0; k < spec_.tentacles.n; ++k) {
-    const ZoneFreeLengths f = free_[k] = free_lengths(curvatures_[k], spec_.zones, xs_, ys_, near_edges_);
+    const ZoneFreeLengths f = free_lengths_for(curvatures_[k]);
     free_s[k] = static_cast<float>(f.collision / spec_.zones.collision.length);
     free_b[k] = static_cast<float>(f.warning / spec_.zones.warning.length);
   }
-  built_ = true;
 
   // S_o and S_edge from the projection onto the path.
   projection_ = path.project(obs.pose.position());

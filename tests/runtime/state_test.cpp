@@ -317,10 +317,7 @@ TEST(StateBuilderExact, FreeLengthsEqualTheBruteForceOverEveryWallAndReturn) {
     const double share = q % 2 ? 0.02 : 0.0;  // half the poses see walls only
     for (float& r : ranges) r = uniform(0.0, 1.0) < share ? static_cast<float>(uniform(0.2, 4.0)) : std::numeric_limits<float>::infinity();
     ASSERT_TRUE(builder.build({ranges, pose, 0.5, &path}, state).ok());
-    // Any curvature, and the reference tentacles' (kept from the build: they must be this scan's).
-    std::vector<double> curvatures{-2.0, -0.7, -0.1, 0.0, 0.3, 1.1, 2.0};
-    for (int k = 0; k < spec.tentacles.n; ++k) curvatures.push_back(spec.tentacles.curvature(k));
-    for (double curvature : curvatures) {
+    for (double curvature : {-2.0, -0.7, -0.1, 0.0, 0.3, 1.1, 2.0}) {
       ZoneFreeLengths want = free_lengths(curvature, spec.zones, builder.points_x(), builder.points_y());
       for (const Segment& e : path.edges()) {
         const Segment b{to_body(pose, e.a), to_body(pose, e.b)};

@@ -49,8 +49,7 @@ class StateBuilder {
   // on by default: the model was trained with them in view).
   void set_lane_returns(bool on) { lane_returns_ = on; }
   // Free lengths of D_s and D_b along any curvature against the last scan
-  // and the nearby aisle edges. Those of the reference tentacles come from
-  // the last build() (the shield and recovery ask for them again).
+  // and the nearby aisle edges.
   ZoneFreeLengths free_lengths_for(double curvature) const;
 
  private:
@@ -59,8 +58,6 @@ class StateBuilder {
 
   StateSpec spec_;
   std::vector<double> curvatures_;          // of the reference tentacles (eq. 2), computed once
-  std::vector<ZoneFreeLengths> free_;       // theirs, from the last build (valid once one built)
-  bool built_ = false;
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
   std::vector<double> sector_angle_, sector_cos_;  // each sector's centre beam direction
