@@ -116,10 +116,12 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   d.speed = s.speed;
   d.shield_intervened = s.intervened;
   d.reason = d.action.stop ? DecisionReason::policy_stop : s.speed == 0.0 ? DecisionReason::shield_stop : DecisionReason::driving;
-  // Standing with nothing moving towards it for long: recovery drives on.
-  // The motion check for the recovery speed only when recovery could start (a stop, recovery on).
+  // Standing (stopped, or held where it is while told to drive) with nothing
+  // moving towards it for long: recovery drives on. The motion check for the
+  // recovery speed only when recovery could start.
   const bool stopped = cfg_.recovery.enabled && d.reason != DecisionReason::driving;
-  const bool standing = stopped && !s.closing && !something_closes_in(cfg_.shield, builder_, cfg_.recovery.speed);
+  const bool held = recovery_.held(cfg_.recovery, d.reason == DecisionReason::driving, pose.position(), stamp);
+  const bool standing = (stopped || held) && !s.closing && !something_closes_in(cfg_.shield, builder_, cfg_.recovery.speed);
   const float* ego = state_.data() + cfg_.spec.ego_offset();
   const Vec2 target{ego[6] * cfg_.spec.lookahead, ego[7] * cfg_.spec.lookahead};
   if (const auto move = recovery_.step(cfg_.recovery, cfg_.shield, standing, stamp, builder_, d.action.family, target)) {

@@ -34,6 +34,15 @@ std::optional<RecoveryMove> best_clear(const RecoveryConfig& cfg, double braking
 
 }  // namespace
 
+bool Recovery::held(const RecoveryConfig& cfg, bool driving, Vec2 position, double stamp) {
+  if (!cfg.enabled || !cfg.check_progress || !driving) {
+    progress_since_ = -1.0;
+    return held_ = false;
+  }
+  if (progress_since_ < 0.0 || norm(position - progress_from_) > cfg.progress_radius) progress_from_ = position, progress_since_ = stamp;
+  return held_ = stamp - progress_since_ >= cfg.stuck_after;
+}
+
 std::optional<RecoveryMove> Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, double stamp,
                                            const StateBuilder& builder, const TentacleFamily& family, Vec2 target) {
   const double braking = shield.braking_distance(cfg.speed);
@@ -48,7 +57,7 @@ std::optional<RecoveryMove> Recovery::step(const RecoveryConfig& cfg, const Shie
   }
   if (recovering_until_ >= 0.0 || standing_since_ < 0.0) {  // a recovery ended, or the AGV just stopped
     recovering_until_ = -1.0;
-    standing_since_ = stamp;
+    standing_since_ = held_ ? progress_since_ : stamp;  // held: it has stood since its last progress
   }
   if (stamp - standing_since_ < cfg.stuck_after) return std::nullopt;
   auto move = best_clear(cfg, braking, builder, family, target);

@@ -322,5 +322,33 @@ TEST(Planner, RecoveryDrivesOnWhenThePolicyStandsWithAClearWay) {
   for (const Decision& d : run(cfg, person, 2.5)) EXPECT_NE(d.reason, DecisionReason::recovery);
 }
 
+// A vehicle told to drive that does not move (its own safety field holds it)
+// stands too: after recovery.stuck_after without progress, recovery drives
+// slower; one that moves, or one whose poses do not follow the commands
+// (check_progress off), keeps driving the policy's tentacle.
+TEST(Planner, NoProgressWhileDrivingCountsAsStanding) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  auto run = [&](const PlannerConfig& c, double step_m) {
+    auto planner = std::move(Planner::create(compile(constant_actor(c, straight_ahead(c))), c)).value();
+    std::vector<Decision> out;
+    for (int i = 0; i <= 30; ++i) {
+      const Pose2 pose{2 + step_m * i, 0, 0};
+      out.push_back(planner.decide(scan_of(c, pose, {}), pose, path, 0.5, -1.0, 100.0 + 0.1 * i));
+    }
+    return out;
+  };
+  const std::vector<Decision> held = run(cfg, 0.0);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(held[i].reason, DecisionReason::driving) << i;
+  for (int i = 20; i <= 30; ++i) {
+    EXPECT_EQ(held[i].reason, DecisionReason::recovery) << i;
+    EXPECT_DOUBLE_EQ(held[i].speed, cfg.recovery.speed) << i;
+  }
+  for (const Decision& d : run(cfg, 0.01)) EXPECT_EQ(d.reason, DecisionReason::driving) << "1 cm a decision is progress";
+  PlannerConfig replayed = cfg;
+  replayed.recovery.check_progress = false;
+  for (const Decision& d : run(replayed, 0.0)) EXPECT_EQ(d.reason, DecisionReason::driving);
+}
+
 }  // namespace
 }  // namespace agv

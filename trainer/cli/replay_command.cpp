@@ -57,6 +57,7 @@ int run_replay(const ReplayArgs& a) {
   scanner.range_max = first.range_max;
   pc.scanners = {scanner};
   pc.unseen = a.unseen == "free" ? UnseenRule::free : UnseenRule::occupied;
+  pc.recovery.check_progress = false;  // the logged robot does not drive the planner's commands
   auto planner = Planner::create(*model, pc);
   if (!planner.ok()) return fail(planner.error());
   const std::vector<Vec2> line{{-1.0, 0.0}, {50.0, 0.0}};

@@ -11,6 +11,13 @@
 // A learned policy can stop in front of an obstacle with a way round it
 // clear, and stand there for good: on a vehicle that is a blocked aisle.
 // Recovery commands meet the shield's own standard for free D_s.
+//
+// Progress (after Nav2's progress checker): an AGV told to drive that has
+// not moved `progress_radius` in `stuck_after` seconds stands too. Something
+// the planner does not see holds it, most often the vehicle's own safety
+// laser, whose protective field ahead stops it for an AGV waiting there on
+// the same errand; recovery then drives slower on a clear tentacle, which
+// that field lets through.
 #include <optional>
 
 #include "agv/safety_shield.hpp"
@@ -24,6 +31,8 @@ struct RecoveryConfig {
   double stuck_after = 2.0;  // [s] standing with a clear way before recovering
   double drive_time = 2.0;   // [s] of recovery, at most, before the policy has its turn again
   double speed = 0.3;        // [m/s]
+  bool check_progress = true;     // off where poses do not follow the commands (a replayed log)
+  double progress_radius = 0.05;  // [m]: driving that moves less in stuck_after is standing
 };
 
 struct RecoveryMove {
@@ -38,10 +47,17 @@ class Recovery {
   // for no moving reason. A move when it is time to recover.
   std::optional<RecoveryMove> step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, double stamp,
                                    const StateBuilder& builder, const TentacleFamily& family, Vec2 target);
+  // Once per decision, before step(): whether the AGV, told to drive
+  // (`driving`), has made no progress from `position` (world frame) for
+  // cfg.stuck_after seconds.
+  bool held(const RecoveryConfig& cfg, bool driving, Vec2 position, double stamp);
   void reset() { standing_since_ = recovering_until_ = -1.0; }
 
  private:
   double standing_since_ = -1.0, recovering_until_ = -1.0;
+  Vec2 progress_from_;
+  double progress_since_ = -1.0;  // < 0: not driving
+  bool held_ = false;
 };
 
 }  // namespace agv
