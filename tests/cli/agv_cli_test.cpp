@@ -212,7 +212,7 @@ TEST(AgvEval, AllPlannersOnASuiteKeyedByPlanner) {
   EXPECT_EQ(agv("eval --model /etc/hostname").exit_code, 2);
 }
 
-// The fields of a CSV line (the episodes CSV quotes nothing: no field holds a comma).
+// The fields of a CSV line without quoted fields (a random suite's rows hold no comma).
 std::vector<std::string> csv_fields(const std::string& line) {
   std::vector<std::string> out;
   std::stringstream in(line);
@@ -255,6 +255,15 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
     EXPECT_EQ(j["outcome"], f[4]) << f[2];
     EXPECT_EQ(std::to_string(j["steps"].get<int>()), f[7]) << f[2];
   }
+  // A suite named by a file whose name holds a comma: the field is quoted.
+  const std::string odd = std::string(AGV_TEST_TMP) + "/aisle,one.yaml";
+  std::filesystem::copy_file(AGV_TEST_SRC "/../trainer/scenarios/paper-straight.yaml", odd, std::filesystem::copy_options::overwrite_existing);
+  ASSERT_EQ(agv_exec({"eval", "--planner", "tentacle-rule", "--suite", odd, "--episodes-csv", csv}).exit_code, 0);
+  std::ifstream quoted(csv);
+  std::string line;
+  std::getline(quoted, line);
+  std::getline(quoted, line);
+  EXPECT_EQ(line.rfind("\"" + odd + "\",tentacle-rule,0,", 0), 0u) << line;
   const CommandResult beyond = agv("eval --suite random-dynamic --episodes 6 --pick 6");
   EXPECT_EQ(beyond.exit_code, 2);
   EXPECT_NE(beyond.err.find("the suite has 6 scenarios (0..5)"), std::string::npos) << beyond.err;

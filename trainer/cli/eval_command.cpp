@@ -64,6 +64,15 @@ const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_ra
                           "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us",
                           "agents_arrival_rate", "agents_contact_rate"};
 
+// A text field of a CSV row, quoted (RFC 4180) when it holds a comma, a quote
+// or a line break: a suite may be a map's file name.
+std::string csv_text(const std::string& v) {
+  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
+  std::string out = "\"";
+  for (char c : v) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 // One row per episode and planner: which scenario failed, how, and what stood
 // nearest at the end (a timeout's reason), to pick one for --pick --video.
 std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenario>& scenarios,
@@ -73,9 +82,9 @@ std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenar
   for (const auto& [planner, episodes] : per_planner)
     for (std::size_t i = 0; i < episodes.size(); ++i) {
       const eval::EpisodeMetrics& e = episodes[i];
-      csv << suite << "," << planner << "," << i << "," << scenarios[i].name << "," << sim::to_string(e.outcome) << ","
-          << e.contact_with << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
-          << e.rms_lateral << "," << e.nearest_at_end << "," << json_number(e.gap_at_end) << "\n";
+      csv << csv_text(suite) << "," << planner << "," << i << "," << csv_text(scenarios[i].name) << "," << sim::to_string(e.outcome) << ","
+          << csv_text(e.contact_with) << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
+          << e.rms_lateral << "," << csv_text(e.nearest_at_end) << "," << json_number(e.gap_at_end) << "\n";
     }
   return csv.str();
 }
@@ -186,7 +195,7 @@ int run_eval(const EvalArgs& a) {
     for (const char* c : kColumns) csv << "," << c;
     csv << "\n";
     for (const auto& [name, j] : rows) {
-      csv << suite << "," << name << "," << j["episodes"].get<int>();
+      csv << csv_text(suite) << "," << name << "," << j["episodes"].get<int>();
       for (const char* c : kColumns) csv << "," << j[c].get<double>();
       csv << "\n";
     }
