@@ -1,5 +1,6 @@
 #include "agv/safety_shield.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -31,22 +32,30 @@ ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, 
   if (builder.free_lengths_for(action.curvature).collision >= needed) return r;
 
   r.intervened = true;
+  // The family by nearness in curvature to the chosen tentacle (ties: the
+  // lower k), searched outwards: the first whose D_s is clear along its whole
+  // length is the one to take, so most interventions look at a few tentacles,
+  // not all; the first clear for the braking distance is kept in case none is.
   const TentacleFamily& fam = action.family;
-  std::array<double, 256> free{};  // n <= 255 (TentacleFamily::validate)
-  for (int k = 0; k < fam.n; ++k) free[k] = builder.free_lengths_for(fam.curvature(k)).collision;
-  // Two passes: fully clear first, then clear for the braking distance.
-  for (const double threshold : {ds.length, needed}) {
-    int best = -1;
-    double best_gap = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < fam.n; ++k) {
-      const double gap = std::abs(fam.curvature(k) - action.curvature);
-      if (free[k] >= threshold && gap < best_gap) best = k, best_gap = gap;
+  std::array<double, 256> gap{};  // n <= 255 (TentacleFamily::validate)
+  std::array<int, 256> order{};
+  for (int k = 0; k < fam.n; ++k) gap[k] = std::abs(fam.curvature(k) - action.curvature), order[k] = k;
+  std::sort(order.begin(), order.begin() + fam.n, [&](int a, int b) { return gap[a] < gap[b] || (gap[a] == gap[b] && a < b); });
+  int take = -1;
+  for (int i = 0; i < fam.n; ++i) {
+    const int k = order[i];
+    if (k == action.k) continue;  // blocked: the reason the shield is here
+    const double free = builder.free_lengths_for(fam.curvature(k)).collision;
+    if (free >= ds.length) {
+      take = k;
+      break;
     }
-    if (best >= 0) {
-      r.k = best;
-      r.curvature = fam.curvature(best);
-      return r;
-    }
+    if (take < 0 && free >= needed) take = k;
+  }
+  if (take >= 0) {
+    r.k = take;
+    r.curvature = fam.curvature(take);
+    return r;
   }
   r.speed = 0.0;  // nothing is safe: stop on the chosen tentacle
   return r;

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 
 #include "agv/model_contract.hpp"
+#include "agv/safety_shield.hpp"
 #include "agv/testing/alloc_counter.hpp"
 #include "export/actor_export.hpp"
 
@@ -108,6 +110,67 @@ TEST(Planner, ShieldSwervesToTheNearestClearTentacle) {
     }
   }
   EXPECT_LT(d.curvature, 0.0);  // the obstacle is left of centre: swerve right
+}
+
+// The shield's choice, by its definition: of the family, the tentacle nearest
+// the chosen one in curvature (the lower k on a tie) whose D_s is clear along
+// its whole length, else the nearest clear for the braking distance, else stop.
+ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b, const Action& a) {
+  ShieldResult r{false, false, a.k, a.curvature, a.speed};
+  const double length = b.spec().zones.collision.length, needed = std::min(cfg.braking_distance(a.speed), length);
+  if (b.free_lengths_for(a.curvature).collision >= needed) return r;
+  r.intervened = true;
+  for (const double threshold : {length, needed}) {
+    int best = -1;
+    double best_gap = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < a.family.n; ++k) {
+      const double gap = std::abs(a.family.curvature(k) - a.curvature);
+      if (b.free_lengths_for(a.family.curvature(k)).collision >= threshold && gap < best_gap) best = k, best_gap = gap;
+    }
+    if (best >= 0) {
+      r.k = best, r.curvature = a.family.curvature(best);
+      return r;
+    }
+  }
+  r.speed = 0.0;
+  return r;
+}
+
+TEST(Planner, TheShieldTakesWhatItsDefinitionTakes) {
+  PlannerConfig cfg;
+  cfg.shield.motion_aware = false;  // the free-length rule only
+  const GlobalPath path = straight_path();
+  StateBuilder builder(cfg.spec);
+  builder.prepare(path);
+  std::vector<float> state(cfg.spec.size());
+  std::mt19937 gen(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int swerved = 0, stopped = 0, short_swerves = 0;
+  for (int q = 0; q < 600; ++q) {
+    const Pose2 pose{2, 0.6 * (u(gen) - 0.5), 0.6 * (u(gen) - 0.5)};
+    std::vector<Circle> circles;
+    for (int i = 0; i < 1 + q % 4; ++i) circles.push_back({{2.4 + 1.2 * u(gen), 1.6 * (u(gen) - 0.5)}, 0.05 + 0.25 * u(gen)});
+    if (q % 3 == 0) {  // a row of posts across the aisle beyond the braking distance: nothing is clear all along D_s
+      const double x = 2.9 + 0.5 * u(gen);
+      for (double y = -1.2; y <= 1.2; y += 0.25) circles.push_back({{x, y}, 0.1});
+    }
+    ASSERT_TRUE(builder.build({scan_of(cfg, pose, circles), pose, 0.5, &path}, state).ok());
+    const TentacleFamily fam{cfg.action.r_min_lo + u(gen) * (cfg.action.r_min_hi - cfg.action.r_min_lo),
+                             cfg.action.rho_lo + u(gen) * (cfg.action.rho_hi - cfg.action.rho_lo), cfg.action.n_choices.front()};
+    Action a{fam, static_cast<int>(u(gen) * fam.n) % fam.n, false, 0.0, 0.5};
+    a.curvature = fam.curvature(a.k);
+    const ShieldResult got = apply_shield(cfg.shield, builder, a), want = shield_by_definition(cfg.shield, builder, a);
+    ASSERT_EQ(got.intervened, want.intervened) << q;
+    ASSERT_EQ(got.k, want.k) << q;
+    ASSERT_EQ(got.speed, want.speed) << q;
+    ASSERT_EQ(got.curvature, want.curvature) << q;
+    swerved += got.intervened && got.speed > 0.0, stopped += got.speed == 0.0;
+    short_swerves += got.intervened && got.speed > 0.0 && builder.free_lengths_for(got.curvature).collision < cfg.spec.zones.collision.length;
+  }
+
+  EXPECT_GT(swerved, 40) << "the scenes make the shield swerve";
+  EXPECT_GT(short_swerves, 20) << "also where only the braking distance is clear";
+  EXPECT_GT(stopped, 20) << "and stop";
 }
 
 TEST(Planner, ShieldStopsWhenNothingIsClear) {
