@@ -52,7 +52,18 @@ std::span<const SegmentGrid::Entry> SegmentGrid::cell_entries(std::int64_t ix, s
 }
 
 void SegmentGrid::near(Vec2 p, double radius, std::vector<std::uint32_t>& out) const {
-  const std::size_t first = out.size();
+  const auto first = static_cast<std::ptrdiff_t>(out.size());
+  // Segments spanning several cells come up once per cell: the appended part
+  // is sorted and de-duplicated at the end, and whenever it fills `out`'s
+  // room (so it never needs more room than there are segments).
+  const auto compact = [&] {
+    std::sort(out.begin() + first, out.end());
+    out.erase(std::unique(out.begin() + first, out.end()), out.end());
+  };
+  const auto add = [&](std::uint32_t segment) {
+    if (out.size() == out.capacity()) compact();
+    if (out.size() < out.capacity() || std::find(out.begin() + first, out.end(), segment) == out.end()) out.push_back(segment);
+  };
   const std::int64_t x0 = coord(p.x - radius), x1 = coord(p.x + radius);
   const std::int64_t y0 = coord(p.y - radius), y1 = coord(p.y + radius);
   // The cells (ix, y0..y1) of one row are consecutive keys on each side of
@@ -62,16 +73,13 @@ void SegmentGrid::near(Vec2 p, double radius, std::vector<std::uint32_t>& out) c
     if (lo > hi) return;
     const std::uint64_t last = key(ix, hi);
     auto it = std::lower_bound(entries_.begin(), entries_.end(), key(ix, lo), [](const Entry& e, std::uint64_t c) { return e.cell < c; });
-    for (; it != entries_.end() && it->cell <= last; ++it)
-      // Once each, so `out` never needs more room than there are segments
-      // (the few near the AGV: a linear look-up beats sorting).
-      if (std::find(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(), it->segment) == out.end()) out.push_back(it->segment);
+    for (; it != entries_.end() && it->cell <= last; ++it) add(it->segment);
   };
   for (std::int64_t ix = x0; ix <= x1; ++ix) {
     add_run(ix, y0, std::min<std::int64_t>(y1, -1));
     add_run(ix, std::max<std::int64_t>(y0, 0), y1);
   }
-  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  compact();
 }
 
 }  // namespace agv

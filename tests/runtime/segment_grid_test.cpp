@@ -111,6 +111,13 @@ TEST(SegmentGrid, ALongDiagonalSegmentIsFoundAlongItsLength) {
     grid.near(s.a + t * (s.b - s.a) + Vec2{0.3, -0.2}, 0.5, out);
     ASSERT_EQ(out.size(), 1u) << t;
   }
+  // The one segment comes up in every cell of a wide query: it is listed
+  // once, and the duplicates never needed more room than one.
+  std::vector<std::uint32_t> tight;
+  tight.reserve(1);
+  grid.near(s.a + 0.5 * (s.b - s.a), 8.0, tight);
+  EXPECT_EQ(tight.size(), 1u);
+  EXPECT_EQ(tight.capacity(), 1u);
   out.clear();
   grid.near({600, -400}, 3.0, out);
   EXPECT_TRUE(out.empty()) << "far from the segment";
