@@ -10,6 +10,8 @@ add_library(agv_runtime
   src/state_spec.cpp
   src/lane_returns.cpp
   src/recovery.cpp
+  src/rear_memory.cpp
+  src/back_up.cpp
   src/state_builder.cpp
   src/scan_resampler.cpp
   src/action.cpp

@@ -10,6 +10,7 @@ add_executable(agv_runtime_tests
   runtime/segment_grid_test.cpp
   runtime/state_test.cpp
   runtime/action_test.cpp
+  runtime/rear_memory_test.cpp
 )
 target_link_libraries(agv_runtime_tests PRIVATE agv_runtime agv_alloc_counter GTest::gtest_main)
 gtest_discover_tests(agv_runtime_tests)

@@ -40,6 +40,7 @@ const char* to_string(DecisionReason r) {
     case DecisionReason::shield_stop: return "shield_stop";
     case DecisionReason::policy_stop: return "policy_stop";
     case DecisionReason::recovery: return "recovery";
+    case DecisionReason::backing_up: return "backing_up";
     case DecisionReason::driving: return "driving";
   }
   return "unknown";
@@ -82,7 +83,12 @@ Decision Planner::decide(std::span<const LaserScan> scans, const Pose2& pose, co
 }
 
 Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg)
-    : cfg_(cfg), session_(std::move(model)), builder_(cfg.spec), state_(cfg.spec.size()), output_(cfg.action.size()) {
+    : cfg_(cfg),
+      session_(std::move(model)),
+      builder_(cfg.spec),
+      state_(cfg.spec.size()),
+      output_(cfg.action.size()),
+      back_up_(cfg.back_up, cfg.spec, cfg.shield.body_front) {
   builder_.set_lane_returns(cfg.lane_returns);
 }
 
@@ -127,6 +133,12 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   if (const auto move = recovery_.step(cfg_.recovery, cfg_.shield, standing, stamp, builder_, d.action.family, target)) {
     d.tentacle = move->k, d.curvature = move->curvature, d.speed = move->speed;
     d.reason = DecisionReason::recovery;
+  }
+  // Something coming at the waiting AGV (or, with back_up.when_shut, the way
+  // ahead shut): back up.
+  if (const auto back = back_up_.step(cfg_.back_up, pose, stamp, d.speed == 0.0 || held, recovery_.shut(), builder_)) {
+    d.tentacle = d.action.family.middle(), d.curvature = 0.0, d.speed = -*back;
+    d.reason = DecisionReason::backing_up;
   }
   // The path says where to go only near it and before its end.
   const PathProjection& p = builder_.projection();

@@ -46,13 +46,14 @@ bool Recovery::held(const RecoveryConfig& cfg, bool driving, Vec2 position, doub
 std::optional<RecoveryMove> Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, double stamp,
                                            const StateBuilder& builder, const TentacleFamily& family, Vec2 target) {
   const double braking = shield.braking_distance(cfg.speed);
+  shut_ = false;
   if (!cfg.enabled || !standing) {
     reset();  // the policy drives (or waits for something moving): its turn
     return std::nullopt;
   }
   if (recovering_until_ >= 0.0 && stamp < recovering_until_) {
     auto move = best_clear(cfg, braking, builder, family, target);
-    if (!move) reset();
+    if (!move) reset(), shut_ = true;
     return move;
   }
   if (recovering_until_ >= 0.0 || standing_since_ < 0.0) {  // a recovery ended, or the AGV just stopped
@@ -63,6 +64,7 @@ std::optional<RecoveryMove> Recovery::step(const RecoveryConfig& cfg, const Shie
   auto move = best_clear(cfg, braking, builder, family, target);
   standing_since_ = -1.0;
   recovering_until_ = move ? stamp + cfg.drive_time : -1.0;
+  shut_ = !move;
   return move;
 }
 

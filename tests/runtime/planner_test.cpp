@@ -385,6 +385,74 @@ TEST(Planner, RecoveryDrivesOnWhenThePolicyStandsWithAClearWay) {
   for (const Decision& d : run(cfg, person, 2.5)) EXPECT_NE(d.reason, DecisionReason::recovery);
 }
 
+// Standing while something comes at it, the AGV backs straight up over the
+// ground it came over (agv/back_up.hpp); never where it has not been, never
+// into a return it remembers, never when off. With when_shut it also backs
+// out of a dead end once recovery finds nothing clear.
+TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  std::vector<float> stop = straight_ahead(cfg);
+  stop.back() = 1.0f;
+  struct Run {
+    std::vector<Decision> decisions;
+    bool backed() const {
+      for (const Decision& d : decisions)
+        if (d.reason == DecisionReason::backing_up) return true;
+      return false;
+    }
+  };
+  // It came from x = 0.5 to 2 (poses 5 cm and 0.1 s apart; `came`) or stood
+  // at 2 all along, then stands there for `seconds` with `scene(i)` in view
+  // and `behind` passed on the way.
+  auto run = [&](const PlannerConfig& c, bool came, const std::function<std::vector<Circle>(int)>& scene, double seconds,
+                 std::vector<Circle> behind = {}) {
+    auto planner = std::move(Planner::create(compile(constant_actor(c, stop)), c)).value();
+    Run out;
+    double t = 100.0;
+    if (came)
+      for (double x = 0.5; x < 2.0 - 1e-9; x += 0.05, t += 0.1) {
+        std::vector<Circle> seen = behind;
+        for (const Circle& o : scene(0)) seen.push_back(o);
+        planner.decide(scan_of(c, {x, 0, 0}, seen), {x, 0, 0}, path, 0.0, -1.0, t);
+      }
+    for (int i = 0; 0.1 * i <= seconds + 1e-9; ++i, t += 0.1) {
+      const Pose2 pose{2, 0, 0};  // what is tested is when it starts; the pose stays
+      out.decisions.push_back(planner.decide(scan_of(c, pose, scene(i)), pose, path, 0.0, -1.0, t));
+    }
+    return out;
+  };
+  // A cart 1 m ahead of o, coming at 0.15 m/s.
+  const auto cart = [](int i) { return std::vector<Circle>{{{3.3 - 0.015 * i, 0.0}, 0.3}}; };
+  const Run came = run(cfg, true, cart, 1.5);
+  ASSERT_TRUE(came.backed());
+  int first = 0;
+  while (came.decisions[first].reason != DecisionReason::backing_up) ++first;
+  EXPECT_GE(first, 6) << "not before the cart came " << cfg.back_up.approach << " m nearer";
+  EXPECT_DOUBLE_EQ(came.decisions[first].speed, -cfg.back_up.speed);
+  EXPECT_EQ(came.decisions[first].curvature, 0.0);
+  EXPECT_FALSE(came.decisions[first].stop);
+  for (std::size_t i = first; i < came.decisions.size(); ++i)
+    EXPECT_EQ(came.decisions[i].reason, DecisionReason::backing_up) << "once started, it backs up its distance: " << i;
+  EXPECT_FALSE(run(cfg, false, cart, 1.5).backed()) << "it never was behind where it stands";
+  // A post it passed, beside its trail and inside the swept box, out of the laser's sight now.
+  EXPECT_FALSE(run(cfg, true, cart, 1.5, {Circle{{1.5, 0.235}, 0.01}}).backed());
+  EXPECT_TRUE(run(cfg, true, cart, 1.5, {Circle{{1.5, 0.6}, 0.01}}).backed()) << "a post outside the box does not matter";
+  const auto still = [](int) { return std::vector<Circle>{{{3.3, 0.0}, 0.3}}; };
+  EXPECT_FALSE(run(cfg, true, still, 1.5).backed()) << "something standing is waited for";
+  PlannerConfig off = cfg;
+  off.back_up.enabled = false;
+  EXPECT_FALSE(run(off, true, cart, 1.5).backed());
+  // A wall across the aisle: recovery finds nothing clear after stuck_after.
+  const auto wall = [](int) { return std::vector<Circle>{{{2.55, -0.6}, 0.3}, {{2.55, 0.0}, 0.3}, {{2.55, 0.6}, 0.3}}; };
+  EXPECT_FALSE(run(cfg, true, wall, 3.0).backed()) << "when_shut is off by default";
+  PlannerConfig shut = cfg;
+  shut.back_up.when_shut = true;
+  const Run dead_end = run(shut, true, wall, 3.0);
+  ASSERT_TRUE(dead_end.backed());
+  for (int i = 0; i < 20; ++i) EXPECT_NE(dead_end.decisions[i].reason, DecisionReason::backing_up) << i;
+}
+
 // A vehicle told to drive that does not move (its own safety field holds it)
 // stands too: after recovery.stuck_after without progress, recovery drives
 // slower; one that moves, or one whose poses do not follow the commands

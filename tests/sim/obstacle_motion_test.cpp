@@ -73,5 +73,29 @@ TEST(ObstacleMotion, AContactIsTheEgosFaultOnlyWhenItDroveIntoIt) {
   EXPECT_TRUE(env2->contact()->ego_at_fault);
 }
 
+// Backing up: the ego reverses along its heading; backing away from a cart
+// that catches it up is not its fault, backing into a pallet behind it is.
+TEST(ObstacleMotion, BackingUpIntoSomethingIsTheEgosFaultAwayFromItIsNot) {
+  const std::string head = "aisle_width: 2.0\npath: [[0, 0], [12, 0]]\nstart: {x: 3, y: 0}\n";
+  auto cart = parse_scenario(head + "obstacles:\n  - {x: 4.2, y: 0, r: 0.3, vx: -0.5}\n");
+  ASSERT_TRUE(cart.ok());
+  auto env = Environment::create(*cart, {});
+  ASSERT_TRUE(env.ok());
+  StepResult r = env->step(0.0, -0.2);
+  EXPECT_NEAR(env->pose().x, 3.0 - 0.02, 1e-9) << "backed 2 cm";
+  for (int i = 0; i < 40 && r.outcome == Outcome::running; ++i) r = env->step(0.0, -0.2);
+  ASSERT_EQ(r.outcome, Outcome::collision);
+  EXPECT_FALSE(env->contact()->ego_at_fault);
+
+  auto pallet = parse_scenario(head + "obstacles:\n  - {x: 2.2, y: 0, r: 0.3}\n");
+  ASSERT_TRUE(pallet.ok());
+  auto env2 = Environment::create(*pallet, {});
+  ASSERT_TRUE(env2.ok());
+  r = {};
+  for (int i = 0; i < 40 && r.outcome == Outcome::running; ++i) r = env2->step(0.0, -0.2);
+  ASSERT_EQ(r.outcome, Outcome::collision);
+  EXPECT_TRUE(env2->contact()->ego_at_fault);
+}
+
 }  // namespace
 }  // namespace agv::sim

@@ -159,9 +159,24 @@ DriveCommand Environment::drive_agent(std::size_t i) {
   std::vector<float> ranges(static_cast<std::size_t>(cfg_.laser.beams));
   scanner_.scan(a.pose, circles_, seen, &rng_, ranges);
   DriveCommand c = a.driver->drive({a.pose, a.speed_now, a.path, ranges, a.path.length(), time_s()});
-  if (!std::isfinite(c.curvature) || !std::isfinite(c.speed) || c.speed < 0.0) c = {};
+  if (!std::isfinite(c.curvature) || !std::isfinite(c.speed) || c.speed < -a.speed) c = {};  // backing up no faster than it cruises
   if (protective_field_blocked(field_, cfg_.body, cfg_.laser, ranges, c.speed)) c.speed = 0.0;
+  if (c.speed < 0.0 && rear_field_blocked(i, -c.speed * cfg_.dt + field_.margin)) c.speed = 0.0;
   return c;
+}
+
+// The rear safety field of AGV i (a scanner behind, as AGVs that reverse
+// have): its body `distance` further back touches something.
+bool Environment::rear_field_blocked(std::size_t i, double distance) const {
+  const Pose2 back = drive_arc(agvs_[i].pose, 0.0, -distance);
+  for (const Circle& c : circles_)
+    if (overlaps(cfg_.body, back, c)) return true;
+  if (overlaps(cfg_.body, back, cfg_.body, pose_)) return true;
+  for (std::size_t j = 0; j < agvs_.size(); ++j)
+    if (j != i && overlaps(cfg_.body, back, cfg_.body, agvs_[j].pose)) return true;
+  for (std::size_t k = 0; k < wall_count_; ++k)
+    if (overlaps(cfg_.body, back, segments_[k])) return true;
+  return false;
 }
 
 void Environment::record_agent_contacts() {
@@ -255,7 +270,7 @@ StepResult Environment::step(double curvature, double speed) {
   // Attribution: standing still, or moving away from what it met, the ego
   // was hit; otherwise it hit (edges and static obstacles never move).
   const Vec2 moved = pose_.position() - before.position();
-  auto at_fault = [&](Vec2 other) { return speed > 0.0 && dot(moved, other - before.position()) > 0.0; };
+  auto at_fault = [&](Vec2 other) { return speed != 0.0 && dot(moved, other - before.position()) > 0.0; };
   auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with, bool fault) {
     outcome_ = o;
     contact_ = Contact{kind, index, std::move(with), pose_.position(), fault};

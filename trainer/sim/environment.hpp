@@ -123,7 +123,7 @@ class Environment {
   // Exact eq. (4) contacts of a tentacle of `curvature` from the current pose,
   // against the true obstacles, other AGVs and aisle edges.
   ZoneContacts zone_contacts(double curvature) const;
-  // Drive one step along `curvature` at `speed` (0 = stop).
+  // Drive one step along `curvature` at `speed` (0 = stop, < 0 = backing up).
   StepResult step(double curvature, double speed);
 
  private:
@@ -131,6 +131,7 @@ class Environment {
   void move_others();
   bool near_an_agv(const Circle& c) const;
   DriveCommand drive_agent(std::size_t i);
+  bool rear_field_blocked(std::size_t i, double distance) const;
   void record_agent_contacts();
   void gather_geometry();
   // The walls an AGV at `p` can see or touch: the aisle edges, or the map's

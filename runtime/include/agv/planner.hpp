@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "agv/action.hpp"
+#include "agv/back_up.hpp"
 #include "agv/global_path.hpp"
 #include "agv/model_self_test.hpp"
 #include "agv/onnx_model.hpp"
@@ -39,6 +40,7 @@ struct PlannerConfig {
   // saw (agv/lane_returns.hpp): the model trained with walled aisles in view.
   bool lane_returns = true;
   RecoveryConfig recovery;  // drive on when the AGV stands with a clear way (agv/recovery.hpp)
+  BackUpConfig back_up;     // back out of a dead end, or away from what comes at a waiting AGV (agv/back_up.hpp)
 };
 
 struct DecisionTimings {
@@ -53,6 +55,7 @@ enum class DecisionReason {
   shield_stop,  // the shield found nothing safe, or something closing in: stop
   policy_stop,  // the actor chose to stop
   recovery,     // the AGV stood for recovery.stuck_after with a clear way: on the clear tentacle nearest the target
+  backing_up,   // straight back (speed < 0): the way ahead is shut, or something comes at the waiting AGV
   driving,      // on the actor's tentacle, or the shield's nearest safe one (shield_intervened)
 };
 const char* to_string(DecisionReason r);
@@ -62,7 +65,7 @@ struct Decision {
   DecisionReason reason = DecisionReason::bad_input;
   int tentacle = 0;         // index in the action's family
   double curvature = 0.0;   // [1/m]
-  double speed = 0.0;       // [m/s]; 0 = stop
+  double speed = 0.0;       // [m/s]; 0 = stop, < 0 backing up (curvature 0)
   bool stop = true;
   bool shield_intervened = false;
   int blind_sectors = 0;    // sectors of this scan too full of invalid beams to see (read as occupied)
@@ -118,6 +121,7 @@ class Planner {
   std::vector<float> model_scan_;  // the resampled scan
   std::vector<std::string> unseen_sectors_;
   Recovery recovery_;
+  BackUp back_up_;
   double last_speed_ = 0.0;
 };
 

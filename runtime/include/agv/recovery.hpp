@@ -51,6 +51,9 @@ class Recovery {
   // (`driving`), has made no progress from `position` (world frame) for
   // cfg.stuck_after seconds.
   bool held(const RecoveryConfig& cfg, bool driving, Vec2 position, double stamp);
+  // Whether the last step() looked for a clear tentacle and found none: the
+  // way ahead is shut (agv/back_up.hpp backs up then).
+  bool shut() const { return shut_; }
   void reset() { standing_since_ = recovering_until_ = -1.0; }
 
  private:
@@ -58,6 +61,7 @@ class Recovery {
   Vec2 progress_from_;
   double progress_since_ = -1.0;  // < 0: not driving
   bool held_ = false;
+  bool shut_ = false;
 };
 
 }  // namespace agv

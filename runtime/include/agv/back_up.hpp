@@ -1,0 +1,65 @@
+#pragma once
+// Backing up (after Nav2's BackUp behaviour): tentacles only drive forwards,
+// so an AGV facing a dead end (an obstacle beside a wall, another AGV nose to
+// nose in the one gap) or something driving at it while it waits could
+// otherwise only stand. It backs straight up, at `speed` for up to `distance`:
+//   - when, while the AGV stands, the nearest return in a sector ahead has
+//     come `approach` nearer than when it stopped and lies within
+//     `approach_within` (something drives or walks at it; standing still
+//     only waits to be hit), and
+//   - with `when_shut`, when recovery (agv/recovery.hpp) found no tentacle
+//     clear after the AGV stood for recovery.stuck_after. Off by default:
+//     in the simulator's suites it helped little and cost narrow passages,
+//     which recovery's creeping gets through in the end (README).
+// Only over ground its body came over within the rear memory's keep_for
+// (agv/rear_memory.hpp), and only while no return, remembered or in this
+// scan, lies in the box the body sweeps (D_s's width, `margin` beyond the
+// end). The laser sees nothing straight behind: what entered there unseen
+// since the AGV drove through is the vehicle's rear safety field's to stop.
+#include <optional>
+#include <vector>
+
+#include "agv/rear_memory.hpp"
+#include "agv/state_builder.hpp"
+
+namespace agv {
+
+struct BackUpConfig {
+  bool enabled = true;
+  bool when_shut = false;        // also when recovery finds every tentacle blocked
+  double distance = 0.5;         // [m] per back-up
+  double speed = 0.2;            // [m/s] of reversing
+  double body_rear = 0.3;        // [m] from o to the rear face (L_r / 2)
+  double margin = 0.1;           // [m] beyond the swept box's end
+  double approach = 0.1;         // [m] nearer than when it stopped: something comes at the AGV
+  double approach_within = 1.0;  // [m] of o
+  RearMemoryConfig memory;
+};
+
+class BackUp {
+ public:
+  // `body_front`: from o to the front face (ShieldConfig::body_front).
+  BackUp(const BackUpConfig& cfg, const StateSpec& spec, double body_front);
+
+  // Once per decision, after StateBuilder::build and recovery. `standing`:
+  // the AGV is stopped (or held); `shut`: recovery found no tentacle clear.
+  // The reversing speed (> 0) when it is to back up now.
+  std::optional<double> step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
+                             const StateBuilder& builder);
+  bool backing() const { return backing_; }
+  void reset();
+
+ private:
+  bool rear_clear(const BackUpConfig& cfg, const Pose2& pose, double stamp, double length, const StateBuilder& builder) const;
+  bool something_approaches(const BackUpConfig& cfg, const StateBuilder& builder) const;
+
+  RearMemory memory_;
+  Box body_;  // the trail's footprint: D_s's width, from the rear face to the front
+  std::vector<float> range_at_stop_;  // sector minima where the AGV came to rest
+  Vec2 stop_position_;
+  bool have_stop_ranges_ = false;
+  bool backing_ = false;
+  Vec2 from_;
+};
+
+}  // namespace agv

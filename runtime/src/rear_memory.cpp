@@ -1,0 +1,85 @@
+#include "agv/rear_memory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace agv {
+namespace {
+
+bool inside(const Box& b, Vec2 p) { return p.x >= b.x_min && p.x <= b.x_max && p.y >= b.y_min && p.y <= b.y_max; }
+
+}  // namespace
+
+RearMemory::RearMemory(const RearMemoryConfig& cfg, int beams)
+    : cfg_(cfg),
+      beams_(std::max(0, beams)),
+      trail_(static_cast<std::size_t>(std::max(1, cfg.trail_poses))),
+      trail_stamp_(trail_.size(), -1.0) {
+  const int frames = 1 + static_cast<int>(std::ceil(std::max(0.0, cfg.keep_for) / std::max(1e-3, cfg.period)));
+  frames_.resize(static_cast<std::size_t>(frames));
+  points_.resize(static_cast<std::size_t>(frames) * static_cast<std::size_t>(beams_));
+}
+
+void RearMemory::reset() {
+  trail_next_ = trail_count_ = frame_next_ = 0;
+  last_frame_stamp_ = -1.0;
+  for (Frame& f : frames_) f = Frame{};
+}
+
+void RearMemory::record(const Pose2& pose, std::span<const float> xs, std::span<const float> ys, double stamp) {
+  const int cap = static_cast<int>(trail_.size());
+  const int last = (trail_next_ + cap - 1) % cap;
+  if (trail_count_ == 0 || norm(pose.position() - trail_[last].position()) >= cfg_.trail_step || stamp < trail_stamp_[last]) {
+    trail_[trail_next_] = pose;
+    trail_stamp_[trail_next_] = stamp;
+    trail_next_ = (trail_next_ + 1) % cap;
+    trail_count_ = std::min(cap, trail_count_ + 1);
+  } else {
+    trail_stamp_[last] = stamp;  // still there: the trail's newest pose stays fresh
+  }
+  if (last_frame_stamp_ >= 0.0 && stamp >= last_frame_stamp_ && stamp - last_frame_stamp_ < cfg_.period) return;
+  last_frame_stamp_ = stamp;
+  Frame& f = frames_[frame_next_];
+  Vec2* out = points_.data() + static_cast<std::ptrdiff_t>(frame_next_) * beams_;
+  f.stamp = stamp;
+  f.count = 0;
+  const std::size_t n = std::min({xs.size(), ys.size(), static_cast<std::size_t>(beams_)});
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta), reach2 = cfg_.reach * cfg_.reach;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = xs[i], y = ys[i];
+    if (!(x * x + y * y <= reach2)) continue;  // far, or not a return (NaN)
+    out[f.count++] = {pose.x + c * x - s * y, pose.y + s * x + c * y};
+  }
+  frame_next_ = (frame_next_ + 1) % static_cast<int>(frames_.size());
+}
+
+bool RearMemory::came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, double stamp) const {
+  const int cap = static_cast<int>(trail_.size());
+  const double length = norm(b - a);
+  const int samples = 1 + static_cast<int>(std::ceil(length / std::max(1e-3, cfg_.trail_step)));
+  for (int j = 0; j <= samples; ++j) {
+    const Vec2 p = to_world(pose, a + (static_cast<double>(j) / samples) * (b - a));
+    bool covered = false;
+    for (int i = 0; i < trail_count_ && !covered; ++i) {
+      const int at = (trail_next_ + cap - 1 - i) % cap;
+      if (stamp - trail_stamp_[at] > cfg_.keep_for || trail_stamp_[at] > stamp) continue;
+      covered = inside(body, to_body(trail_[at], p));
+    }
+    if (!covered) return false;
+  }
+  return true;
+}
+
+bool RearMemory::return_in(const Pose2& pose, const Box& box, double stamp) const {
+  const BodyFrame frame(pose);
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    const Frame& f = frames_[k];
+    if (f.stamp < 0.0 || stamp - f.stamp > cfg_.keep_for || f.stamp > stamp) continue;
+    const Vec2* p = points_.data() + static_cast<std::ptrdiff_t>(k) * beams_;
+    for (int i = 0; i < f.count; ++i)
+      if (inside(box, frame.of(p[i]))) return true;
+  }
+  return false;
+}
+
+}  // namespace agv

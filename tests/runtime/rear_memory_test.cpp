@@ -1,0 +1,64 @@
+#include "agv/rear_memory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "agv/testing/alloc_counter.hpp"
+
+namespace agv {
+namespace {
+
+const Box kBody{-0.3, 0.3, -0.25, 0.25};
+const float kNone = std::numeric_limits<float>::quiet_NaN();
+
+// Drives straight along x from x0 to x1 at 0.05 m a decision (0.1 s), with no returns.
+double drive(RearMemory& m, double x0, double x1, double t0) {
+  const std::vector<float> none(4, kNone);
+  double t = t0;
+  for (double x = x0; x <= x1 + 1e-9; x += 0.05, t += 0.1) m.record({x, 0.0, 0.0}, none, none, t);
+  return t - 0.1;
+}
+
+TEST(RearMemory, TheAgvMayBackOverTheGroundItCameOver) {
+  RearMemory m(RearMemoryConfig{}, 4);
+  const double t = drive(m, 0.0, 2.0, 10.0);
+  const Pose2 here{2.0, 0.0, 0.0};
+  EXPECT_TRUE(m.came_along(here, {-0.3, 0.0}, {-1.5, 0.0}, kBody, t)) << "1.5 m of its 2 m trail";
+  EXPECT_FALSE(m.came_along(here, {-0.3, 0.0}, {-2.6, 0.0}, kBody, t)) << "beyond where it started (its body reached -0.3)";
+  EXPECT_FALSE(m.came_along(here, {-0.3, 0.6}, {-1.5, 0.6}, kBody, t)) << "beside its trail";
+  EXPECT_FALSE(m.came_along(here, {-0.3, 0.0}, {-1.5, 0.0}, kBody, t + 9.0)) << "forgotten after keep_for";
+  // Facing the other way, "behind" is where it has not been.
+  EXPECT_FALSE(m.came_along({2.0, 0.0, M_PI}, {-0.3, 0.0}, {-1.0, 0.0}, kBody, t));
+}
+
+TEST(RearMemory, ReturnsAreRememberedInTheWorldFrame) {
+  RearMemory m(RearMemoryConfig{}, 2);
+  // At x = 0 a post 1 m ahead (body frame), then drive 1.5 m on.
+  const std::vector<float> xs{1.0f, kNone}, ys{0.0f, kNone};
+  m.record({0.0, 0.0, 0.0}, xs, ys, 0.0);
+  const double t = drive(m, 0.05, 1.5, 0.1);
+  const Pose2 here{1.5, 0.0, 0.0};
+  EXPECT_TRUE(m.return_in(here, {-0.7, -0.3, -0.1, 0.1}, t)) << "the post is now 0.5 m behind";
+  EXPECT_FALSE(m.return_in(here, {-0.4, -0.1, -0.1, 0.1}, t));
+  EXPECT_FALSE(m.return_in(here, {-0.7, -0.3, -0.1, 0.1}, t + 9.0)) << "forgotten after keep_for";
+  // Returns beyond `reach` are not kept.
+  RearMemory near(RearMemoryConfig{.reach = 0.5}, 2);
+  near.record({0.0, 0.0, 0.0}, xs, ys, 0.0);
+  EXPECT_FALSE(near.return_in({0.0, 0.0, 0.0}, {0.9, 1.1, -0.1, 0.1}, 0.0));
+}
+
+TEST(RearMemory, RecordsWithoutAllocating) {
+  RearMemory m(RearMemoryConfig{}, 360);
+  std::vector<float> xs(360, 0.5f), ys(360, 0.1f);
+  const std::size_t before = testing::allocations();
+  for (int i = 0; i < 1000; ++i) m.record({0.05 * i, 0.0, 0.0}, xs, ys, 0.1 * i);  // far more than the rings hold
+  EXPECT_EQ(testing::allocations() - before, 0u);
+  // A full trail ring has forgotten the oldest poses, not the newest.
+  EXPECT_TRUE(m.came_along({49.95, 0.0, 0.0}, {-0.3, 0.0}, {-1.0, 0.0}, kBody, 99.9));
+}
+
+}  // namespace
+}  // namespace agv
