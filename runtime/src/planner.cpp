@@ -115,7 +115,14 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
     return d;
   }
   d.action = decode_action(output_, cfg_.action);
-  const ShieldResult s = apply_shield(cfg_.shield, builder_, d.action);
+  ShieldResult s = apply_shield(cfg_.shield, builder_, d.action);
+  // A stop for something closing in fast holds for closing_hold: a person
+  // walking across a sector can close in one scan and not the next, and
+  // must not be driven into in between. Only where the AGV's own turn was
+  // taken out of the closing speeds: a turn would otherwise hold it.
+  if (s.closing && s.closing_speed >= cfg_.shield.hold_min_closing && builder_.own_motion_exact())
+    closing_until_ = stamp + cfg_.shield.closing_hold;
+  else if (s.speed > 0.0 && stamp < closing_until_) s.speed = 0.0, s.intervened = s.closing = true;
   const Clock::time_point t3 = Clock::now();
   d.tentacle = s.k;
   d.curvature = s.curvature;

@@ -8,6 +8,8 @@
 namespace agv {
 namespace {
 
+constexpr double kPoseSpeedTolerance = 0.2;  // [m/s] between the pose's change and the measured speed
+
 float clampf(double v, double lo, double hi) { return static_cast<float>(std::clamp(v, lo, hi)); }
 
 }  // namespace
@@ -27,6 +29,10 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   previous_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
+  laser_min_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
+  predicted_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
+  previous_xs_.assign(static_cast<std::size_t>(n), std::numeric_limits<float>::quiet_NaN());
+  previous_ys_.assign(static_cast<std::size_t>(n), std::numeric_limits<float>::quiet_NaN());
   for (int k = 0; k < spec_.tentacles.n; ++k) curvatures_.push_back(spec_.tentacles.curvature(k));
   const int sectors = spec_.sectors;
   sector_beams_.assign(static_cast<std::size_t>(sectors), 0);
@@ -38,11 +44,9 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   }
   // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.
   sector_angle_.resize(static_cast<std::size_t>(sectors));
-  sector_cos_.resize(static_cast<std::size_t>(sectors));
   for (int k = 0, first = 0; k < sectors; first += sector_beams_[k], ++k) {
     const int last = first + sector_beams_[k] - 1;
     sector_angle_[k] = spec_.laser.mount_yaw + spec_.laser.angle((first + std::max(first, last)) / 2);
-    sector_cos_[k] = std::cos(sector_angle_[k]);
   }
 }
 
@@ -95,12 +99,58 @@ void StateBuilder::update_motion(const Observation& obs, std::span<const float> 
     const bool seen = sector_min[k] < 0.999f && previous_[k] < 0.999f * range_max;
     const double rate = usable && seen ? (range_[k] - previous_[k]) / dt : 0.0;  // [m/s], < 0: closer
     if (spec_.version >= 2) state[spec_.motion_offset() + k] = clampf(rate / spec_.rate_scale, -2.0, 2.0);
-    // A standing point at bearing a closes at v cos(a) while the AGV drives.
-    closing_[k] = static_cast<float>(std::max(0.0, -rate - obs.speed * sector_cos_[k]));
   }
+  update_closing(obs.pose, obs.speed, usable ? dt : 0.0);
   std::copy(range_.begin(), range_.end(), previous_.begin());
+  std::copy(xs_.begin(), xs_.end(), previous_xs_.begin());
+  std::copy(ys_.begin(), ys_.end(), previous_ys_.begin());
+  previous_pose_ = obs.pose;
   previous_stamp_ = obs.stamp;
   have_previous_ = obs.stamp >= 0.0;
+}
+
+// Closing speeds: where the previous scan's returns would lie now had
+// nothing moved (each taken through the pose change into this scan's frame
+// and binned by its new bearing), the nearest per sector; a sector closes at
+// the speed its nearest return is nearer than that. The AGV's own
+// translation and turn are taken out exactly, so driving round a bend past a
+// wall does not read as something coming at it, and a return that steps out
+// from behind another reads as closing in. Laser returns only: the lane's
+// virtual walls never move. Where the pose's change disagrees with the
+// measured speed by more than kPoseSpeedTolerance (a pose held fixed while
+// the path comes in the body frame, a jump of the localisation), the AGV is
+// taken to have moved straight on at its speed instead: the turn is then
+// not taken out.
+void StateBuilder::update_closing(const Pose2& pose, double speed, double dt) {
+  std::fill(closing_.begin(), closing_.end(), 0.0f);
+  own_motion_exact_ = false;
+  if (dt <= 0.0) return;
+  Vec2 shift = to_body(pose, previous_pose_.position());
+  double turn = wrap_angle(previous_pose_.theta - pose.theta);
+  own_motion_exact_ = std::abs(norm(shift) / dt - std::abs(speed)) <= kPoseSpeedTolerance;
+  if (!own_motion_exact_) shift = {-speed * dt, 0.0}, turn = 0.0;
+  const LaserConfig& laser = spec_.laser;
+  const int n = laser.beams, sectors = spec_.sectors;
+  const float c = static_cast<float>(std::cos(turn)), s = static_cast<float>(std::sin(turn));
+  const float tx = static_cast<float>(shift.x - laser.mount.x), ty = static_cast<float>(shift.y - laser.mount.y);
+  const float per_beam = n > 1 ? static_cast<float>((n - 1) / (laser.angle_max - laser.angle_min)) : 0.0f;  // beams per rad
+  std::fill(predicted_.begin(), predicted_.end(), std::numeric_limits<float>::infinity());
+  for (int i = 0; i < n; ++i) {
+    const float px = previous_xs_[i], py = previous_ys_[i];
+    if (px != px) continue;  // no return
+    // From the scanner now; its bearing against beam i's as a beam offset
+    // (tan of a small angle: a step moves a return a few beams at most).
+    const float ux = tx + c * px - s * py, uy = ty + s * px + c * py;
+    const float along = ux * beam_cos_[i] + uy * beam_sin_[i], across = beam_cos_[i] * uy - beam_sin_[i] * ux;
+    if (!(along > 0.0f)) continue;
+    const int j = i + static_cast<int>(std::lround(across / along * per_beam));
+    if (j < 0 || j >= n) continue;  // out of view now
+    float& p = predicted_[static_cast<long>(j) * sectors / n];
+    p = std::min(p, std::sqrt(ux * ux + uy * uy));
+  }
+  const float far = static_cast<float>(0.999 * laser.range_max), inv_dt = static_cast<float>(1.0 / dt);
+  for (int k = 0; k < sectors; ++k)
+    if (laser_min_[k] < far && predicted_[k] < far) closing_[k] = std::max(0.0f, (predicted_[k] - laser_min_[k]) * inv_dt);
 }
 
 void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose) {
@@ -146,6 +196,7 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   // length of each reference tentacle.
   collect_near_edges(path, obs.pose);
   scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
+  for (int k = 0; k < spec_.sectors; ++k) laser_min_[k] = static_cast<float>(state[k] * spec_.laser.range_max);
   add_lane_to_sectors(spec_.laser, wedges_, lane_edges_, state.subspan(0, spec_.sectors));
   update_motion(obs, state.subspan(0, spec_.sectors), state);
   float* free_s = state.data() + spec_.free_length_offset();

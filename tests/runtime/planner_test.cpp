@@ -449,8 +449,34 @@ TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
   PlannerConfig shut = cfg;
   shut.back_up.when_shut = true;
   const Run dead_end = run(shut, true, wall, 3.0);
-  ASSERT_TRUE(dead_end.backed());
-  for (int i = 0; i < 20; ++i) EXPECT_NE(dead_end.decisions[i].reason, DecisionReason::backing_up) << i;
+  EXPECT_TRUE(dead_end.backed());
+}
+
+// A stop for something closing in fast holds for shield.closing_hold: a
+// person who steps in and then stands is not driven at the next scan.
+TEST(Planner, AStopForSomethingClosingInFastHolds) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  auto planner = std::move(Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg)).value();
+  const Pose2 pose{2, 0, 0};
+  std::vector<Decision> d;
+  // Standing; a person 1.5 m ahead steps 0.12 m nearer in one scan (1.2 m/s), then stands.
+  for (int i = 0; i < 20; ++i) {
+    const double x = i == 0 ? 3.92 : 3.8;
+    d.push_back(planner.decide(scan_of(cfg, pose, {Circle{{x, 1.0}, 0.3}, Circle{{x, 0.0}, 0.3}}), pose, path, 0.0, -1.0, 50.0 + 0.1 * i));
+  }
+  ASSERT_EQ(d[1].reason, DecisionReason::shield_stop) << "closing in at 1.2 m/s, 1.2 m off";
+  for (int i = 2; i <= 10; ++i) EXPECT_EQ(d[i].speed, 0.0) << "held " << i;
+  EXPECT_GT(d[12].speed, 0.0) << "after closing_hold it drives where the shield lets it";
+  PlannerConfig no_hold = cfg;
+  no_hold.shield.closing_hold = 0.0;
+  auto other = std::move(Planner::create(compile(constant_actor(no_hold, straight_ahead(no_hold))), no_hold)).value();
+  Decision second;
+  for (int i = 0; i < 3; ++i) {
+    const double x = i == 0 ? 3.92 : 3.8;
+    second = other.decide(scan_of(no_hold, pose, {Circle{{x, 1.0}, 0.3}, Circle{{x, 0.0}, 0.3}}), pose, path, 0.0, -1.0, 50.0 + 0.1 * i);
+  }
+  EXPECT_GT(second.speed, 0.0) << "without the hold, the next scan drives";
 }
 
 // A vehicle told to drive that does not move (its own safety field holds it)

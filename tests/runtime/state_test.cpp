@@ -265,6 +265,37 @@ TEST(StateBuilderMotion, ADrivingAgvDoesNotSeeAStandingObstacleCloseIn) {
   EXPECT_NEAR(b.sector_closing()[ahead], 0.0, 0.05) << "but the box itself does not move";
 }
 
+// The AGV's own turn is taken out of the closing speeds when its pose
+// changes as its speed says; a pose held fixed (the path in the body frame)
+// falls back to its speed alone.
+TEST(StateBuilderMotion, TurningPastAStandingObstacleIsNotClosingIn) {
+  const StateSpec spec;
+  const GlobalPath path = straight_path();
+  StateBuilder b(spec);
+  b.set_lane_returns(false);
+  std::vector<float> state(spec.size());
+  // 0.5 m/s on an arc of radius 0.5 m (1 rad/s) past a box 1 m ahead, 0.8 m left.
+  double most = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const double a = 0.1 * i;  // heading [rad], 0.05 m of arc a step
+    const Pose2 pose{2.0 + 0.5 * std::sin(a), 0.5 * (1.0 - std::cos(a)), a};
+    ASSERT_TRUE(b.build({scan_of_circle(spec, pose, {3.2, 0.8}, 0.3), pose, 0.5, &path, -1, 0.1 * i}, state).ok());
+    if (i > 0) {
+      EXPECT_TRUE(b.own_motion_exact()) << i;
+      for (const float c : b.sector_closing()) most = std::max(most, double{c});
+    }
+  }
+  EXPECT_LT(most, 0.1) << "a standing box does not close in, however the AGV turns";
+  // The same scans with the pose held at the start: the speed is all there is.
+  StateBuilder fixed(spec);
+  for (int i = 0; i < 2; ++i) {
+    const double a = 0.1 * i;
+    const Pose2 moved{2.0 + 0.5 * std::sin(a), 0.5 * (1.0 - std::cos(a)), a};
+    ASSERT_TRUE(fixed.build({scan_of_circle(spec, moved, {3.2, 0.8}, 0.3), Pose2{2.0, 0.0, 0.0}, 0.5, &path, -1, 0.1 * i}, state).ok());
+  }
+  EXPECT_FALSE(fixed.own_motion_exact());
+}
+
 }  // namespace
 }  // namespace agv
 

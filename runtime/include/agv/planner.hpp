@@ -123,6 +123,7 @@ class Planner {
   Recovery recovery_;
   BackUp back_up_;
   double last_speed_ = 0.0;
+  double closing_until_ = -1.0;  // [s] the shield's stop for something closing in holds until then
 };
 
 }  // namespace agv

@@ -26,6 +26,12 @@ struct ShieldConfig {
   double time_to_contact = 1.5;   // [s]
   double min_closing_speed = 0.3; // [m/s] of the return itself
   double ttc_half_angle = 0.7;    // [rad] either side of the heading
+  // A stop for a return closing faster than hold_min_closing lasts at least
+  // closing_hold (agv::Planner): faster than an AGV at cruise and than the
+  // noise of a range rate, so a person walking in, who may close in one
+  // scan and not the next.
+  double closing_hold = 1.0;      // [s]
+  double hold_min_closing = 0.6;  // [m/s]
 
   // Free D_s length needed to stop in time from speed v.
   double braking_distance(double v) const {
@@ -39,11 +45,16 @@ struct ShieldResult {
   int k = 0;               // the tentacle taken (of the action's family)
   double curvature = 0.0;
   double speed = 0.0;      // 0 when it stops
+  double closing_speed = 0.0;  // [m/s] with `closing`: the fastest such return's own speed towards the AGV
 };
 
-// Whether a return ahead moves towards the AGV (driving at `speed`) with less
-// than cfg.time_to_contact seconds to go: the motion-aware check.
-bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed);
+// The fastest closing speed of the returns ahead that move towards the AGV
+// (driving at `speed`) with less than cfg.time_to_contact seconds to go; 0
+// when there is none: the motion-aware check.
+double closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed);
+inline bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed) {
+  return closing_in(cfg, builder, speed) > 0.0;
+}
 
 // `builder` holds the last scan and nearby edges (StateBuilder::build ran).
 ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action);

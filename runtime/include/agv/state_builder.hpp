@@ -36,10 +36,15 @@ class StateBuilder {
   std::span<const float> points_x() const { return xs_; }  // laser returns, body frame
   std::span<const float> points_y() const { return ys_; }
   const PathProjection& projection() const { return projection_; }
-  // How fast each sector's nearest return closed in between the last two
-  // scans [m/s], positive = closer, with the AGV's own motion taken out
-  // (for the shield's time to contact); 0 without a usable previous scan.
+  // How fast each sector's nearest laser return closed in between the last
+  // two scans [m/s], positive = closer, with the AGV's own motion (the pose
+  // change) taken out (for the shield's time to contact); 0 without a usable
+  // previous scan. A pose whose change disagrees with the speed (held fixed,
+  // or jumping) is not used: the AGV is then taken to move straight on.
   std::span<const float> sector_closing() const { return closing_; }
+  // Whether the last closing speeds took the AGV's turn out too (its pose
+  // changed as its speed says), not only its speed.
+  bool own_motion_exact() const { return own_motion_exact_; }
   std::span<const float> sector_range() const { return range_; }  // [m] the last scan's sector minima
   int blind_sectors() const { return blind_sectors_; }  // sectors the last scan could not see (laser_scan.hpp)
   double sector_angle(int k) const { return sector_angle_[k]; }  // centre of sector k, body frame [rad]
@@ -60,7 +65,7 @@ class StateBuilder {
   std::vector<double> curvatures_;          // of the reference tentacles (eq. 2), computed once
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
-  std::vector<double> sector_angle_, sector_cos_;  // each sector's centre beam direction
+  std::vector<double> sector_angle_;        // each sector's centre beam direction
   std::vector<float> xs_, ys_;
   std::vector<Segment> near_edges_;         // body frame, within a zone's reach
   std::vector<Segment> lane_edges_;         // body frame, within the laser's range
@@ -70,10 +75,15 @@ class StateBuilder {
   PathProjection projection_;
   // History for S_motion and the closing speeds (fixed size: no allocation).
   std::vector<float> previous_, range_, closing_;
+  std::vector<float> laser_min_, predicted_;          // [m] per sector: this scan's laser minima, the previous scan's moved here
+  std::vector<float> previous_xs_, previous_ys_;      // the previous scan's returns, its body frame
+  Pose2 previous_pose_;
+  bool own_motion_exact_ = false;
   int blind_sectors_ = 0;
   double previous_stamp_ = 0.0;
   bool have_previous_ = false;
   void update_motion(const Observation& obs, std::span<const float> sector_min, std::span<float> state);
+  void update_closing(const Pose2& pose, double speed, double dt);
 };
 
 }  // namespace agv
