@@ -15,11 +15,6 @@ BackUp::BackUp(const BackUpConfig& cfg, const StateSpec& spec, double body_front
       body_{-cfg.body_rear, body_front, -0.5 * spec.zones.collision.width, 0.5 * spec.zones.collision.width},
       range_at_stop_(static_cast<std::size_t>(spec.sectors)) {}
 
-void BackUp::reset() {
-  memory_.reset();
-  have_stop_ranges_ = backing_ = false;
-}
-
 std::optional<double> BackUp::step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
                                    const StateBuilder& builder) {
   memory_.record(pose, builder.points_x(), builder.points_y(), stamp);

@@ -122,7 +122,8 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   // taken out of the closing speeds: a turn would otherwise hold it.
   if (s.closing && s.closing_speed >= cfg_.shield.hold_min_closing && builder_.own_motion_exact())
     closing_until_ = stamp + cfg_.shield.closing_hold;
-  else if (s.speed > 0.0 && stamp < closing_until_) s.speed = 0.0, s.intervened = s.closing = true;
+  else if (s.speed > 0.0 && stamp < closing_until_ && closing_until_ - stamp <= cfg_.shield.closing_hold)  // (a clock gone back: no hold)
+    s.speed = 0.0, s.intervened = s.closing = true;
   const Clock::time_point t3 = Clock::now();
   d.tentacle = s.k;
   d.curvature = s.curvature;

@@ -20,12 +20,6 @@ RearMemory::RearMemory(const RearMemoryConfig& cfg, int beams)
   points_.resize(static_cast<std::size_t>(frames) * static_cast<std::size_t>(beams_));
 }
 
-void RearMemory::reset() {
-  trail_next_ = trail_count_ = frame_next_ = 0;
-  last_frame_stamp_ = -1.0;
-  for (Frame& f : frames_) f = Frame{};
-}
-
 void RearMemory::record(const Pose2& pose, std::span<const float> xs, std::span<const float> ys, double stamp) {
   const int cap = static_cast<int>(trail_.size());
   const int last = (trail_next_ + cap - 1) % cap;

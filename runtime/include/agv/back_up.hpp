@@ -46,8 +46,6 @@ class BackUp {
   // The reversing speed (> 0) when it is to back up now.
   std::optional<double> step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
                              const StateBuilder& builder);
-  bool backing() const { return backing_; }
-  void reset();
 
  private:
   bool rear_clear(const BackUpConfig& cfg, const Pose2& pose, double stamp, double length, const StateBuilder& builder) const;

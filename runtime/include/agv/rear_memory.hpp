@@ -38,7 +38,6 @@ class RearMemory {
   bool came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, double stamp) const;
   // Whether a remembered return lies in `box` (body frame of `pose`).
   bool return_in(const Pose2& pose, const Box& box, double stamp) const;
-  void reset();
 
  private:
   struct Frame {
