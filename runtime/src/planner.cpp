@@ -11,6 +11,7 @@ namespace agv {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kStillThere = 0.1;  // [m]: a return at most this much farther a scan later is the same one
 double micros(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
 
 // "sector 3 (-72..-48 deg)" for each sector with more than blind_share of its beams unseen.
@@ -69,7 +70,7 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
 }
 
 Decision Planner::decide(std::span<const LaserScan> scans, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
-                         double stamp) {
+                         double stamp, double yaw_rate) {
   Status s = resampler_ ? resampler_->resample(scans, model_scan_)
                         : Status{StatusCode::invalid_argument, "decide with LaserScans needs PlannerConfig::scanners"};
   if (!s.ok()) {  // bad input: a stop, with the reason
@@ -79,7 +80,7 @@ Decision Planner::decide(std::span<const LaserScan> scans, const Pose2& pose, co
     return d;
   }
   if (stamp < 0.0 && !scans.empty() && scans.front().stamp >= 0.0) stamp = scans.front().stamp;
-  return decide(model_scan_, pose, path, speed, goal_s, stamp);
+  return decide(model_scan_, pose, path, speed, goal_s, stamp, yaw_rate);
 }
 
 Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig& cfg)
@@ -92,16 +93,32 @@ Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig
   builder_.set_lane_returns(cfg.lane_returns);
 }
 
+// A stop for something closing in fast holds for closing_hold once the
+// return is still there a scan later: a person walking across a sector can
+// close in one scan and not the next, and must not be driven into in
+// between. Only where the AGV's own turn was taken out of the closing
+// speeds: a turn would otherwise hold it.
+void Planner::hold_stop_for_closing(ShieldResult& s, double stamp) {
+  const auto range = builder_.sector_range();
+  if (pending_sector_ >= 0 && range[pending_sector_] <= pending_range_ + kStillThere)
+    closing_until_ = stamp + cfg_.shield.closing_hold;
+  pending_sector_ = -1;
+  if (s.closing && s.closing_return.speed >= cfg_.shield.hold_min_closing && builder_.own_motion_exact())
+    pending_sector_ = s.closing_return.sector, pending_range_ = range[pending_sector_];
+  else if (s.speed > 0.0 && stamp < closing_until_ && closing_until_ - stamp <= cfg_.shield.closing_hold)  // (a clock gone back: no hold)
+    s.speed = 0.0, s.intervened = s.closing = true;
+}
+
 Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path) {
   return decide(scan, pose, path, last_speed_, -1.0);
 }
 
 Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed,
-                         double goal_s, double stamp) {
+                         double goal_s, double stamp, double yaw_rate) {
   Decision d;
   const Clock::time_point t0 = Clock::now();
   if (stamp < 0.0) stamp = std::chrono::duration<double>(t0.time_since_epoch()).count();
-  d.status = builder_.build({scan, pose, speed, &path, goal_s, stamp}, state_);
+  d.status = builder_.build({scan, pose, speed, &path, goal_s, stamp, yaw_rate}, state_);
   const Clock::time_point t1 = Clock::now();
   if (!d.status.ok()) {  // bad input: a stop, with the reason
     last_speed_ = 0.0;
@@ -116,14 +133,7 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   }
   d.action = decode_action(output_, cfg_.action);
   ShieldResult s = apply_shield(cfg_.shield, builder_, d.action);
-  // A stop for something closing in fast holds for closing_hold: a person
-  // walking across a sector can close in one scan and not the next, and
-  // must not be driven into in between. Only where the AGV's own turn was
-  // taken out of the closing speeds: a turn would otherwise hold it.
-  if (s.closing && s.closing_speed >= cfg_.shield.hold_min_closing && builder_.own_motion_exact())
-    closing_until_ = stamp + cfg_.shield.closing_hold;
-  else if (s.speed > 0.0 && stamp < closing_until_ && closing_until_ - stamp <= cfg_.shield.closing_hold)  // (a clock gone back: no hold)
-    s.speed = 0.0, s.intervened = s.closing = true;
+  hold_stop_for_closing(s, stamp);
   const Clock::time_point t3 = Clock::now();
   d.tentacle = s.k;
   d.curvature = s.curvature;

@@ -7,26 +7,27 @@
 
 namespace agv {
 
-double closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed) {
+Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed) {
   const auto closing = builder.sector_closing();
   const auto range = builder.sector_range();
-  double fastest = 0.0;
+  Closing fastest;
   for (std::size_t k = 0; k < closing.size(); ++k) {
     const double a = builder.sector_angle(static_cast<int>(k));
     if (std::abs(a) > cfg.ttc_half_angle || closing[k] < cfg.min_closing_speed) continue;
     const double gap = range[k] - cfg.body_front;
-    if (gap / (closing[k] + std::max(0.0, speed * std::cos(a))) < cfg.time_to_contact) fastest = std::max(fastest, double{closing[k]});
+    if (gap / (closing[k] + std::max(0.0, speed * std::cos(a))) < cfg.time_to_contact && closing[k] > fastest.speed)
+      fastest = {closing[k], static_cast<int>(k)};
   }
   return fastest;
 }
 
 ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action) {
-  ShieldResult r{false, false, action.k, action.curvature, action.speed};
+  ShieldResult r{false, false, action.k, action.curvature, action.speed, {}};
   if (!cfg.enabled || action.stop) return r;
   if (cfg.motion_aware) {
-    if (const double v = closing_in(cfg, builder, action.speed); v > 0.0) {
+    if (const Closing c = closing_in(cfg, builder, action.speed); c.sector >= 0) {
       r.intervened = r.closing = true;
-      r.closing_speed = v;
+      r.closing_return = c;
       r.speed = 0.0;
       return r;
     }

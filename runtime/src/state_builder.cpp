@@ -100,7 +100,7 @@ void StateBuilder::update_motion(const Observation& obs, std::span<const float> 
     const double rate = usable && seen ? (range_[k] - previous_[k]) / dt : 0.0;  // [m/s], < 0: closer
     if (spec_.version >= 2) state[spec_.motion_offset() + k] = clampf(rate / spec_.rate_scale, -2.0, 2.0);
   }
-  update_closing(obs.pose, obs.speed, usable ? dt : 0.0);
+  update_closing(obs, usable ? dt : 0.0);
   std::copy(range_.begin(), range_.end(), previous_.begin());
   std::copy(xs_.begin(), xs_.end(), previous_xs_.begin());
   std::copy(ys_.begin(), ys_.end(), previous_ys_.begin());
@@ -119,16 +119,23 @@ void StateBuilder::update_motion(const Observation& obs, std::span<const float> 
 // virtual walls never move. Where the pose's change disagrees with the
 // measured speed by more than kPoseSpeedTolerance (a pose held fixed while
 // the path comes in the body frame, a jump of the localisation), the AGV is
-// taken to have moved straight on at its speed instead: the turn is then
-// not taken out.
-void StateBuilder::update_closing(const Pose2& pose, double speed, double dt) {
+// taken to have driven an arc at its speed and measured yaw rate instead
+// (straight on when the yaw rate is unknown: the turn is then not taken out).
+void StateBuilder::update_closing(const Observation& obs, double dt) {
   std::fill(closing_.begin(), closing_.end(), 0.0f);
   own_motion_exact_ = false;
   if (dt <= 0.0) return;
-  Vec2 shift = to_body(pose, previous_pose_.position());
-  double turn = wrap_angle(previous_pose_.theta - pose.theta);
-  own_motion_exact_ = std::abs(norm(shift) / dt - std::abs(speed)) <= kPoseSpeedTolerance;
-  if (!own_motion_exact_) shift = {-speed * dt, 0.0}, turn = 0.0;
+  Vec2 shift = to_body(obs.pose, previous_pose_.position());
+  double turn = wrap_angle(previous_pose_.theta - obs.pose.theta);
+  own_motion_exact_ = std::abs(norm(shift) / dt - std::abs(obs.speed)) <= kPoseSpeedTolerance;
+  if (!own_motion_exact_) {
+    // The arc's end in the previous frame, then the previous origin seen from there.
+    const double phi = std::isfinite(obs.yaw_rate) ? obs.yaw_rate * dt : 0.0, along = obs.speed * dt;
+    const Vec2 moved = std::abs(phi) < 1e-9 ? Vec2{along, 0.0} : Vec2{along * std::sin(phi) / phi, along * (1.0 - std::cos(phi)) / phi};
+    shift = to_body(Pose2{moved.x, moved.y, phi}, {0.0, 0.0});
+    turn = -phi;
+    own_motion_exact_ = std::isfinite(obs.yaw_rate);
+  }
   const LaserConfig& laser = spec_.laser;
   const int n = laser.beams, sectors = spec_.sectors;
   const float c = static_cast<float>(std::cos(turn)), s = static_cast<float>(std::sin(turn));

@@ -501,7 +501,10 @@ TEST(AgvReplay, RealCarmenLogsFromSharedDataReplayWithoutErrorsOrUnsafeMoves) {
     const auto sum = nlohmann::json::parse(r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1))["summary"];
     EXPECT_EQ(sum["errors"], 0) << f;
     EXPECT_EQ(sum["unsafe"], 0) << f;
-    EXPECT_GT(sum["reasons"].value("driving", 0), sum["scans"].get<int>() / 2) << f << ": it drives through most of the corridors";
+    // Freiburg's corridors have returns closing in fast scan after scan
+    // (people, doors), for which the shield holds its stops: 49 % of its
+    // scans drive (70 % before the hold), Intel's 98 %.
+    EXPECT_GT(sum["reasons"].value("driving", 0), 2 * sum["scans"].get<int>() / 5) << f << ": it drives through much of the corridors";
   }
 }
 

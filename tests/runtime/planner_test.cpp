@@ -116,7 +116,7 @@ TEST(Planner, ShieldSwervesToTheNearestClearTentacle) {
 // the chosen one in curvature (the lower k on a tie) whose D_s is clear along
 // its whole length, else the nearest clear for the braking distance, else stop.
 ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b, const Action& a) {
-  ShieldResult r{false, false, a.k, a.curvature, a.speed};
+  ShieldResult r{false, false, a.k, a.curvature, a.speed, {}};
   const double length = b.spec().zones.collision.length, needed = std::min(cfg.braking_distance(a.speed), length);
   if (b.free_lengths_for(a.curvature).collision >= needed) return r;
   r.intervened = true;
@@ -477,6 +477,17 @@ TEST(Planner, AStopForSomethingClosingInFastHolds) {
     second = other.decide(scan_of(no_hold, pose, {Circle{{x, 1.0}, 0.3}, Circle{{x, 0.0}, 0.3}}), pose, path, 0.0, -1.0, 50.0 + 0.1 * i);
   }
   EXPECT_GT(second.speed, 0.0) << "without the hold, the next scan drives";
+  // A return that flickers (there for one scan, gone the next) holds nothing.
+  auto flicker = std::move(Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg)).value();
+  std::vector<Decision> f;
+  for (int i = 0; i < 4; ++i) {
+    std::vector<Circle> seen{Circle{{3.92, 1.0}, 0.3}};
+    if (i == 1) seen.push_back(Circle{{3.8, 0.0}, 0.3});
+    if (i == 0) seen.push_back(Circle{{3.92, 0.0}, 0.3});
+    f.push_back(flicker.decide(scan_of(cfg, pose, seen), pose, path, 0.0, -1.0, 50.0 + 0.1 * i));
+  }
+  ASSERT_EQ(f[1].reason, DecisionReason::shield_stop);
+  EXPECT_GT(f[3].speed, 0.0) << "gone at the next scan: no hold";
 }
 
 // A vehicle told to drive that does not move (its own safety field holds it)

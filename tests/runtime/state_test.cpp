@@ -294,6 +294,22 @@ TEST(StateBuilderMotion, TurningPastAStandingObstacleIsNotClosingIn) {
     ASSERT_TRUE(fixed.build({scan_of_circle(spec, moved, {3.2, 0.8}, 0.3), Pose2{2.0, 0.0, 0.0}, 0.5, &path, -1, 0.1 * i}, state).ok());
   }
   EXPECT_FALSE(fixed.own_motion_exact());
+  // Held fixed too, but with the measured yaw rate: the turn is taken out from it.
+  StateBuilder rated(spec);
+  rated.set_lane_returns(false);
+  double most_rated = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const double a = 0.1 * i;
+    const Pose2 moved{2.0 + 0.5 * std::sin(a), 0.5 * (1.0 - std::cos(a)), a};
+    Observation obs{scan_of_circle(spec, moved, {3.2, 0.8}, 0.3), Pose2{2.0, 0.0, 0.0}, 0.5, &path, -1, 0.1 * i};
+    obs.yaw_rate = 1.0;
+    ASSERT_TRUE(rated.build(obs, state).ok());
+    if (i > 0) {
+      EXPECT_TRUE(rated.own_motion_exact()) << i;
+      for (const float c : rated.sector_closing()) most_rated = std::max(most_rated, double{c});
+    }
+  }
+  EXPECT_LT(most_rated, 0.1) << "the arc from speed and yaw rate";
 }
 
 }  // namespace

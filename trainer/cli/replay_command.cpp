@@ -37,6 +37,13 @@ double odometry_speed(const logs::RecordedScan& a, const logs::RecordedScan& b, 
   return std::isfinite(v) ? std::clamp(v, 0.0, 2.0) : fallback;
 }
 
+// The turn rate between two scans from their odometry [rad/s]; unknown without it.
+double odometry_yaw_rate(const logs::RecordedScan& a, const logs::RecordedScan& b) {
+  if (!a.odometry || !b.odometry || !(b.stamp > a.stamp)) return kUnknownYawRate;
+  const double w = wrap_angle(b.odometry->theta - a.odometry->theta) / (b.stamp - a.stamp);
+  return std::isfinite(w) ? w : kUnknownYawRate;
+}
+
 int run_replay(const ReplayArgs& a) {
   auto scans = logs::read_scan_log(a.scans);
   if (!scans.ok()) return fail(scans.status());
@@ -75,7 +82,8 @@ int run_replay(const ReplayArgs& a) {
     const double speed = odometry_speed(i > 0 ? (*scans)[i - 1] : s, s, planner->last_speed());
     const LaserScan msg{s.angle_min, s.angle_increment, s.ranges, {}, s.stamp};
     const auto t0 = std::chrono::steady_clock::now();
-    const Decision d = planner->decide(std::span<const LaserScan>(&msg, 1), pose, *path, speed, -1.0, s.stamp);
+    const double yaw_rate = i > 0 ? odometry_yaw_rate((*scans)[i - 1], s) : kUnknownYawRate;
+    const Decision d = planner->decide(std::span<const LaserScan>(&msg, 1), pose, *path, speed, -1.0, s.stamp, yaw_rate);
     micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     ++reasons[to_string(d.reason)];
     if (!d.status.ok()) ++errors;

@@ -21,7 +21,7 @@ struct Inputs {
   double angle_min = 0, angle_increment = 0, range_min = 0, range_max = 0, scan_stamp = -1;
   std::optional<Clock::time_point> scan_at, odom_at;
   Pose2 pose;
-  double speed = 0.0;
+  double speed = 0.0, yaw_rate = kUnknownYawRate;
   std::vector<Vec2> plan;
   bool new_plan = false;
 };
@@ -41,6 +41,7 @@ void take_odometry(const dds::Endpoint& e, Inputs& in) {
     if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y)) return;
     in.pose = {p.position.x, p.position.y, yaw_of(p.orientation)};
     in.speed = m.twist.twist.linear.x;
+    in.yaw_rate = std::isfinite(m.twist.twist.angular.z) ? m.twist.twist.angular.z : kUnknownYawRate;
     in.odom_at = Clock::now();
   });
 }
@@ -137,7 +138,7 @@ Status run_vehicle(std::shared_ptr<const CompiledModel> model, const VehicleConf
     }
     const LaserScan msg{in.angle_min, in.angle_increment, in.ranges, {}, in.scan_stamp};
     dds::SlotEntry* e = vehicle->slot().acquire();  // one model for the whole decision
-    const Decision d = e->planner.decide(std::span<const LaserScan>(&msg, 1), in.pose, *path, in.speed, -1.0, -1.0);
+    const Decision d = e->planner.decide(std::span<const LaserScan>(&msg, 1), in.pose, *path, in.speed, -1.0, -1.0, in.yaw_rate);
     vehicle->rollout().observe(d, e->planner.last_state(), false);  // a real robot's contacts are its bumper's to report
     publish(d.speed, d.speed * d.curvature, false, d.status.ok() ? to_string(d.reason) : "bad_input: " + d.status.message());
   }

@@ -93,14 +93,16 @@ class Planner {
   Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path);
   // `stamp`: when the scan was taken [s] on any monotonic clock (S_motion and
   // the shield's closing speeds come from the time between scans); < 0: now,
-  // on the planner's steady clock.
+  // on the planner's steady clock. `yaw_rate`: the measured turn rate
+  // [rad/s, counter-clockwise] (odometry's angular z), for the closing
+  // speeds where the pose does not follow the motion (Observation::yaw_rate).
   Decision decide(std::span<const float> scan, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
-                  double stamp = -1.0);
+                  double stamp = -1.0, double yaw_rate = kUnknownYawRate);
 
   // From the vehicle's scanners (config().scanners, one scan each, in that
   // order), resampled onto the model's scanner first; allocation-free.
   Decision decide(std::span<const LaserScan> scans, const Pose2& pose, const GlobalPath& path, double speed, double goal_s,
-                  double stamp = -1.0);
+                  double stamp = -1.0, double yaw_rate = kUnknownYawRate);
   // The model's sectors that config().scanners leave blind (more than
   // blind_share of their beams unseen), by name ("sector 0 (-120..-100 deg)");
   // read as config().unseen says. Empty without scanners.
@@ -123,7 +125,10 @@ class Planner {
   Recovery recovery_;
   BackUp back_up_;
   double last_speed_ = 0.0;
+  void hold_stop_for_closing(ShieldResult& s, double stamp);
   double closing_until_ = -1.0;  // [s] the shield's stop for something closing in holds until then
+  int pending_sector_ = -1;      // a fast closing return seen in the last scan, in this sector
+  double pending_range_ = 0.0;   // [m] at this range
 };
 
 }  // namespace agv

@@ -26,10 +26,11 @@ struct ShieldConfig {
   double time_to_contact = 1.5;   // [s]
   double min_closing_speed = 0.3; // [m/s] of the return itself
   double ttc_half_angle = 0.7;    // [rad] either side of the heading
-  // A stop for a return closing faster than hold_min_closing lasts at least
-  // closing_hold (agv::Planner): faster than an AGV at cruise and than the
-  // noise of a range rate, so a person walking in, who may close in one
-  // scan and not the next.
+  // A stop for a return closing faster than hold_min_closing that is still
+  // there at the next scan lasts at least closing_hold (agv::Planner):
+  // faster than an AGV at cruise and than the noise of a range rate, so a
+  // person walking in, who may close in one scan and not the next; a return
+  // that flickers (a real scanner's dropouts) is gone at the next scan.
   double closing_hold = 1.0;      // [s]
   double hold_min_closing = 0.6;  // [m/s]
 
@@ -39,21 +40,27 @@ struct ShieldConfig {
   }
 };
 
+// A return closing in on the AGV: its own speed towards it and its sector.
+struct Closing {
+  double speed = 0.0;  // [m/s]
+  int sector = -1;
+};
+
 struct ShieldResult {
   bool intervened = false;
   bool closing = false;    // stopped for something moving towards the AGV
   int k = 0;               // the tentacle taken (of the action's family)
   double curvature = 0.0;
   double speed = 0.0;      // 0 when it stops
-  double closing_speed = 0.0;  // [m/s] with `closing`: the fastest such return's own speed towards the AGV
+  Closing closing_return;  // with `closing`: the fastest such return (its own speed towards the AGV, its sector)
 };
 
-// The fastest closing speed of the returns ahead that move towards the AGV
-// (driving at `speed`) with less than cfg.time_to_contact seconds to go; 0
-// when there is none: the motion-aware check.
-double closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed);
+// Of the returns ahead that move towards the AGV (driving at `speed`) with
+// less than cfg.time_to_contact seconds to go, the fastest: the
+// motion-aware check (speed 0, sector -1 when there is none).
+Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed);
 inline bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed) {
-  return closing_in(cfg, builder, speed) > 0.0;
+  return closing_in(cfg, builder, speed).sector >= 0;
 }
 
 // `builder` holds the last scan and nearby edges (StateBuilder::build ran).

@@ -4,6 +4,7 @@
 //
 // Real-time contract: construction allocates; build() allocates nothing
 // once prepare(path) has been called for the path (or a larger one).
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -13,6 +14,8 @@
 
 namespace agv {
 
+inline constexpr double kUnknownYawRate = std::numeric_limits<double>::quiet_NaN();
+
 struct Observation {
   std::span<const float> ranges;  // spec.laser.beams readings
   Pose2 pose;                     // world frame
@@ -20,6 +23,11 @@ struct Observation {
   const GlobalPath* path = nullptr;
   double goal_s = -1.0;           // arc length of the local goal; < 0: the path end
   double stamp = -1.0;            // [s] when the scan was taken, any monotonic clock; < 0: unknown
+  // [rad/s] the measured turn rate, counter-clockwise (odometry); NaN:
+  // unknown. Used where the pose's change does not follow the motion (a
+  // pose held fixed with the path in the body frame): the closing speeds
+  // then take the turn out from it.
+  double yaw_rate = kUnknownYawRate;
 };
 
 class StateBuilder {
@@ -40,10 +48,11 @@ class StateBuilder {
   // two scans [m/s], positive = closer, with the AGV's own motion (the pose
   // change) taken out (for the shield's time to contact); 0 without a usable
   // previous scan. A pose whose change disagrees with the speed (held fixed,
-  // or jumping) is not used: the AGV is then taken to move straight on.
+  // or jumping) is not used: the AGV is then taken to move on an arc at its
+  // speed and yaw rate (straight on when the yaw rate is unknown).
   std::span<const float> sector_closing() const { return closing_; }
   // Whether the last closing speeds took the AGV's turn out too (its pose
-  // changed as its speed says), not only its speed.
+  // changed as its speed says, or its yaw rate was given), not only its speed.
   bool own_motion_exact() const { return own_motion_exact_; }
   std::span<const float> sector_range() const { return range_; }  // [m] the last scan's sector minima
   int blind_sectors() const { return blind_sectors_; }  // sectors the last scan could not see (laser_scan.hpp)
@@ -83,7 +92,7 @@ class StateBuilder {
   double previous_stamp_ = 0.0;
   bool have_previous_ = false;
   void update_motion(const Observation& obs, std::span<const float> sector_min, std::span<float> state);
-  void update_closing(const Pose2& pose, double speed, double dt);
+  void update_closing(const Observation& obs, double dt);
 };
 
 }  // namespace agv
