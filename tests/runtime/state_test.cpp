@@ -301,7 +301,8 @@ TEST(StateBuilderMotion, TurningPastAStandingObstacleIsNotClosingIn) {
   for (int i = 0; i < 4; ++i) {
     const double a = 0.1 * i;
     const Pose2 moved{2.0 + 0.5 * std::sin(a), 0.5 * (1.0 - std::cos(a)), a};
-    Observation obs{scan_of_circle(spec, moved, {3.2, 0.8}, 0.3), Pose2{2.0, 0.0, 0.0}, 0.5, &path, -1, 0.1 * i};
+    const std::vector<float> scan = scan_of_circle(spec, moved, {3.2, 0.8}, 0.3);  // outlives the observation's span
+    Observation obs{scan, Pose2{2.0, 0.0, 0.0}, 0.5, &path, -1, 0.1 * i};
     obs.yaw_rate = 1.0;
     ASSERT_TRUE(rated.build(obs, state).ok());
     if (i > 0) {
