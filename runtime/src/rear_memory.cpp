@@ -4,11 +4,6 @@
 #include <cmath>
 
 namespace agv {
-namespace {
-
-bool inside(const Box& b, Vec2 p) { return p.x >= b.x_min && p.x <= b.x_max && p.y >= b.y_min && p.y <= b.y_max; }
-
-}  // namespace
 
 RearMemory::RearMemory(const RearMemoryConfig& cfg, int beams)
     : cfg_(cfg),
@@ -38,11 +33,12 @@ void RearMemory::record(const Pose2& pose, std::span<const float> xs, std::span<
   f.stamp = stamp;
   f.count = 0;
   const std::size_t n = std::min({xs.size(), ys.size(), static_cast<std::size_t>(beams_)});
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta), reach2 = cfg_.reach * cfg_.reach;
+  const BodyFrame frame(pose);
+  const double reach2 = cfg_.reach * cfg_.reach;
   for (std::size_t i = 0; i < n; ++i) {
-    const double x = xs[i], y = ys[i];
-    if (!(x * x + y * y <= reach2)) continue;  // far, or not a return (NaN)
-    out[f.count++] = {pose.x + c * x - s * y, pose.y + s * x + c * y};
+    const Vec2 p{xs[i], ys[i]};
+    if (!(norm2(p) <= reach2)) continue;  // far, or not a return (NaN)
+    out[f.count++] = frame.world(p);
   }
   frame_next_ = (frame_next_ + 1) % static_cast<int>(frames_.size());
 }
@@ -57,7 +53,7 @@ bool RearMemory::came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, 
     for (int i = 0; i < trail_count_ && !covered; ++i) {
       const int at = (trail_next_ + cap - 1 - i) % cap;
       if (stamp - trail_stamp_[at] > cfg_.keep_for || trail_stamp_[at] > stamp) continue;
-      covered = inside(body, to_body(trail_[at], p));
+      covered = contains(body, to_body(trail_[at], p));
     }
     if (!covered) return false;
   }
@@ -71,7 +67,7 @@ bool RearMemory::return_in(const Pose2& pose, const Box& box, double stamp) cons
     if (f.stamp < 0.0 || stamp - f.stamp > cfg_.keep_for || f.stamp > stamp) continue;
     const Vec2* p = points_.data() + static_cast<std::ptrdiff_t>(k) * beams_;
     for (int i = 0; i < f.count; ++i)
-      if (inside(box, frame.of(p[i]))) return true;
+      if (contains(box, frame.of(p[i]))) return true;
   }
   return false;
 }

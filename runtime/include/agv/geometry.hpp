@@ -22,6 +22,9 @@ struct Box {
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
 };
 
+// Whether p lies in the closed box; false for a NaN coordinate.
+inline bool contains(const Box& b, Vec2 p) { return p.x >= b.x_min && p.x <= b.x_max && p.y >= b.y_min && p.y <= b.y_max; }
+
 // Distance t >= 0 along the unit direction `dir` from `origin` to the first
 // point of the circle's boundary; nullopt when the ray misses. A ray that
 // starts inside the circle hits at t = 0 (the sensor is inside an obstacle).

@@ -30,13 +30,16 @@ struct Pose2 {
 };
 
 // The body frame of a pose, its rotation worked out once: for taking many
-// world points into it.
+// points into it or out of it.
 struct BodyFrame {
   explicit BodyFrame(const Pose2& pose) : origin(pose.position()), c(std::cos(pose.theta)), s(std::sin(pose.theta)) {}
+  // World point -> body frame.
   Vec2 of(Vec2 p) const {
     const double dx = p.x - origin.x, dy = p.y - origin.y;
     return {c * dx + s * dy, -s * dx + c * dy};
   }
+  // Body point -> world frame.
+  Vec2 world(Vec2 p) const { return {origin.x + c * p.x - s * p.y, origin.y + s * p.x + c * p.y}; }
   Vec2 origin;
   double c, s;
 };
@@ -45,10 +48,7 @@ struct BodyFrame {
 inline Vec2 to_body(const Pose2& pose, Vec2 p) { return BodyFrame(pose).of(p); }
 
 // Body point of `pose` -> world frame.
-inline Vec2 to_world(const Pose2& pose, Vec2 p) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  return {pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y};
-}
+inline Vec2 to_world(const Pose2& pose, Vec2 p) { return BodyFrame(pose).world(p); }
 
 // Angle wrapped into [-pi, pi).
 inline double wrap_angle(double a) {
