@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "agv/geometry.hpp"
+
 namespace agv {
 namespace {
 
@@ -17,8 +19,8 @@ BackUp::BackUp(const BackUpConfig& cfg, const StateSpec& spec, double body_front
 
 std::optional<double> BackUp::step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
                                    const StateBuilder& builder) {
+  if (!cfg.enabled) return std::nullopt;  // nor is the memory kept: switched on later, it backs up once it has a trail
   memory_.record(pose, builder.points_x(), builder.points_y(), stamp);
-  if (!cfg.enabled) return std::nullopt;
   if (backing_) {
     const double left = cfg.distance - norm(pose.position() - from_);
     if (left > 0.0 && rear_clear(cfg, pose, stamp, left, builder)) return cfg.speed;
@@ -56,7 +58,7 @@ bool BackUp::rear_clear(const BackUpConfig& cfg, const Pose2& pose, double stamp
   const Box swept{-cfg.body_rear - length - cfg.margin, -cfg.body_rear, body_.y_min, body_.y_max};
   const auto xs = builder.points_x(), ys = builder.points_y();
   for (std::size_t i = 0; i < xs.size(); ++i)
-    if (xs[i] >= swept.x_min && xs[i] <= swept.x_max && ys[i] >= swept.y_min && ys[i] <= swept.y_max) return false;
+    if (contains(swept, {xs[i], ys[i]})) return false;
   if (memory_.return_in(pose, swept, stamp)) return false;
   // The centre line of the body's rear face, back to the swept box's end.
   return memory_.came_along(pose, {-cfg.body_rear, 0.0}, {swept.x_min, 0.0}, body_, stamp);
