@@ -85,6 +85,7 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
       m = m < normalized ? m : normalized;
     }
     sector_min[k] = m;
+    laser_min_[k] = m * static_cast<float>(laser.range_max);  // before the lane edges join in: closing speeds are the laser's
   }
 }
 
@@ -203,7 +204,6 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   // length of each reference tentacle.
   collect_near_edges(path, obs.pose);
   scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
-  for (int k = 0; k < spec_.sectors; ++k) laser_min_[k] = static_cast<float>(state[k] * spec_.laser.range_max);
   add_lane_to_sectors(spec_.laser, wedges_, lane_edges_, state.subspan(0, spec_.sectors));
   update_motion(obs, state.subspan(0, spec_.sectors), state);
   float* free_s = state.data() + spec_.free_length_offset();
