@@ -148,13 +148,14 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   const bool standing = (stopped || held) && !s.closing && !something_closes_in(cfg_.shield, builder_, cfg_.recovery.speed);
   const float* ego = state_.data() + cfg_.spec.ego_offset();
   const Vec2 target{ego[6] * cfg_.spec.lookahead, ego[7] * cfg_.spec.lookahead};
-  if (const auto move = recovery_.step(cfg_.recovery, cfg_.shield, standing, stamp, builder_, d.action.family, target)) {
+  const RecoveryStep recovery = recovery_.step(cfg_.recovery, cfg_.shield, standing, held, stamp, builder_, d.action.family, target);
+  if (const auto& move = recovery.move) {
     d.tentacle = move->k, d.curvature = move->curvature, d.speed = move->speed;
     d.reason = DecisionReason::recovery;
   }
   // Something coming at the waiting AGV (or, with back_up.when_shut, the way
   // ahead shut): back up.
-  if (const auto back = back_up_.step(cfg_.back_up, pose, stamp, d.speed == 0.0 || held, recovery_.shut(), builder_)) {
+  if (const auto back = back_up_.step(cfg_.back_up, pose, stamp, d.speed == 0.0 || held, recovery.shut, builder_)) {
     d.tentacle = d.action.family.middle(), d.curvature = 0.0, d.speed = -*back;
     d.reason = DecisionReason::backing_up;
   }

@@ -37,35 +37,33 @@ std::optional<RecoveryMove> best_clear(const RecoveryConfig& cfg, double braking
 bool Recovery::held(const RecoveryConfig& cfg, bool driving, Vec2 position, double stamp) {
   if (!cfg.enabled || !cfg.check_progress || !driving) {
     progress_since_ = -1.0;
-    return held_ = false;
+    return false;
   }
   if (progress_since_ < 0.0 || norm(position - progress_from_) > cfg.progress_radius) progress_from_ = position, progress_since_ = stamp;
-  return held_ = stamp - progress_since_ >= cfg.stuck_after;
+  return stamp - progress_since_ >= cfg.stuck_after;
 }
 
-std::optional<RecoveryMove> Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, double stamp,
-                                           const StateBuilder& builder, const TentacleFamily& family, Vec2 target) {
-  const double braking = shield.braking_distance(cfg.speed);
-  shut_ = false;
+RecoveryStep Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, bool held, double stamp,
+                            const StateBuilder& builder, const TentacleFamily& family, Vec2 target) {
   if (!cfg.enabled || !standing) {
     reset();  // the policy drives (or waits for something moving): its turn
-    return std::nullopt;
+    return {};
   }
-  if (recovering_until_ >= 0.0 && stamp < recovering_until_) {
-    auto move = best_clear(cfg, braking, builder, family, target);
-    if (!move) reset(), shut_ = true;
-    return move;
+  const bool recovering = recovering_until_ >= 0.0 && stamp < recovering_until_;
+  if (!recovering) {
+    if (recovering_until_ >= 0.0 || standing_since_ < 0.0) {  // a recovery ended, or the AGV just stopped
+      recovering_until_ = -1.0;
+      standing_since_ = held ? progress_since_ : stamp;  // held: it has stood since its last progress
+    }
+    if (stamp - standing_since_ < cfg.stuck_after) return {};
   }
-  if (recovering_until_ >= 0.0 || standing_since_ < 0.0) {  // a recovery ended, or the AGV just stopped
-    recovering_until_ = -1.0;
-    standing_since_ = held_ ? progress_since_ : stamp;  // held: it has stood since its last progress
+  auto move = best_clear(cfg, shield.braking_distance(cfg.speed), builder, family, target);
+  if (!move) {
+    reset();
+    return {std::nullopt, true};
   }
-  if (stamp - standing_since_ < cfg.stuck_after) return std::nullopt;
-  auto move = best_clear(cfg, braking, builder, family, target);
-  standing_since_ = -1.0;
-  recovering_until_ = move ? stamp + cfg.drive_time : -1.0;
-  shut_ = !move;
-  return move;
+  if (!recovering) standing_since_ = -1.0, recovering_until_ = stamp + cfg.drive_time;
+  return {move, false};
 }
 
 }  // namespace agv

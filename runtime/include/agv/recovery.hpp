@@ -41,27 +41,29 @@ struct RecoveryMove {
   double speed = 0.0;
 };
 
+// What a step() found: a move when it is time to recover; `shut` when it
+// looked for a clear tentacle and found none (agv/back_up.hpp backs up then).
+struct RecoveryStep {
+  std::optional<RecoveryMove> move;
+  bool shut = false;
+};
+
 class Recovery {
  public:
-  // Once per decision, with the scan's stamp [s] and whether the AGV stands
-  // for no moving reason. A move when it is time to recover.
-  std::optional<RecoveryMove> step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, double stamp,
-                                   const StateBuilder& builder, const TentacleFamily& family, Vec2 target);
+  // Once per decision, with the scan's stamp [s], whether the AGV stands for
+  // no moving reason, and held()'s answer for this decision.
+  RecoveryStep step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, bool held, double stamp,
+                    const StateBuilder& builder, const TentacleFamily& family, Vec2 target);
   // Once per decision, before step(): whether the AGV, told to drive
   // (`driving`), has made no progress from `position` (world frame) for
   // cfg.stuck_after seconds.
   bool held(const RecoveryConfig& cfg, bool driving, Vec2 position, double stamp);
-  // Whether the last step() looked for a clear tentacle and found none: the
-  // way ahead is shut (agv/back_up.hpp backs up then).
-  bool shut() const { return shut_; }
   void reset() { standing_since_ = recovering_until_ = -1.0; }
 
  private:
   double standing_since_ = -1.0, recovering_until_ = -1.0;
   Vec2 progress_from_;
   double progress_since_ = -1.0;  // < 0: not driving
-  bool held_ = false;
-  bool shut_ = false;
 };
 
 }  // namespace agv
