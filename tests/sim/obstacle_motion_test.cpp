@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <string>
+
 #include "sim/environment.hpp"
 #include "sim/scenario.hpp"
 
@@ -50,51 +53,49 @@ TEST(ObstacleMotion, ScenarioFilesDescribeIt) {
             std::string::npos);
 }
 
+// The ego of scenario `yaml` driven straight on at `speed` (negative:
+// backing up) until something touches it, for at most `steps` steps: the
+// contact, or nullopt.
+std::optional<Contact> contact_when_driven(const std::string& yaml, double speed, int steps) {
+  auto sc = parse_scenario(yaml);
+  EXPECT_TRUE(sc.ok()) << sc.status().to_string();
+  if (!sc.ok()) return std::nullopt;
+  auto env = Environment::create(*sc, {});
+  EXPECT_TRUE(env.ok()) << env.status().to_string();
+  if (!env.ok()) return std::nullopt;
+  StepResult r;
+  for (int i = 0; i < steps && r.outcome == Outcome::running; ++i) r = env->step(0.0, speed);
+  return env->contact();
+}
+
 // Collision attribution: a person walking into a standing AGV is not the
 // AGV's collision; the AGV driving into one is.
 TEST(ObstacleMotion, AContactIsTheEgosFaultOnlyWhenItDroveIntoIt) {
-  const std::string head = "aisle_width: 2.0\npath: [[0, 0], [12, 0]]\nstart: {x: 1, y: 0}\n";
-  auto walker = parse_scenario(head + "obstacles:\n  - {x: 1, y: 0.9, r: 0.3, path: [[1, -0.9]], speed: 1.0}\n");
-  ASSERT_TRUE(walker.ok());
-  auto env = Environment::create(*walker, {});
-  ASSERT_TRUE(env.ok()) << env.status().to_string();
-  StepResult r;
-  for (int i = 0; i < 20 && r.outcome == Outcome::running; ++i) r = env->step(0.0, 0.0);  // standing still
-  ASSERT_EQ(r.outcome, Outcome::collision);
-  EXPECT_FALSE(env->contact()->ego_at_fault);
-
-  auto pallet = parse_scenario(head + "obstacles:\n  - {x: 2.5, y: 0, r: 0.3}\n");
-  ASSERT_TRUE(pallet.ok());
-  auto env2 = Environment::create(*pallet, {});
-  ASSERT_TRUE(env2.ok());
-  r = {};
-  for (int i = 0; i < 40 && r.outcome == Outcome::running; ++i) r = env2->step(0.0, 0.5);  // driving straight at it
-  ASSERT_EQ(r.outcome, Outcome::collision);
-  EXPECT_TRUE(env2->contact()->ego_at_fault);
+  const std::string head = "aisle_width: 2.0\npath: [[0, 0], [12, 0]]\nstart: {x: 1, y: 0}\nobstacles:\n";
+  const auto walker = contact_when_driven(head + "  - {x: 1, y: 0.9, r: 0.3, path: [[1, -0.9]], speed: 1.0}\n", 0.0, 20);
+  ASSERT_TRUE(walker.has_value()) << "the person walks into the standing AGV";
+  EXPECT_FALSE(walker->ego_at_fault);
+  const auto pallet = contact_when_driven(head + "  - {x: 2.5, y: 0, r: 0.3}\n", 0.5, 40);
+  ASSERT_TRUE(pallet.has_value()) << "the AGV drives straight at the pallet";
+  EXPECT_TRUE(pallet->ego_at_fault);
 }
 
 // Backing up: the ego reverses along its heading; backing away from a cart
 // that catches it up is not its fault, backing into a pallet behind it is.
 TEST(ObstacleMotion, BackingUpIntoSomethingIsTheEgosFaultAwayFromItIsNot) {
-  const std::string head = "aisle_width: 2.0\npath: [[0, 0], [12, 0]]\nstart: {x: 3, y: 0}\n";
-  auto cart = parse_scenario(head + "obstacles:\n  - {x: 4.2, y: 0, r: 0.3, vx: -0.5}\n");
-  ASSERT_TRUE(cart.ok());
-  auto env = Environment::create(*cart, {});
+  const std::string head = "aisle_width: 2.0\npath: [[0, 0], [12, 0]]\nstart: {x: 3, y: 0}\nobstacles:\n";
+  auto sc = parse_scenario(head + "  - {x: 9, y: 0, r: 0.3}\n");
+  ASSERT_TRUE(sc.ok());
+  auto env = Environment::create(*sc, {});
   ASSERT_TRUE(env.ok());
-  StepResult r = env->step(0.0, -0.2);
+  env->step(0.0, -0.2);
   EXPECT_NEAR(env->pose().x, 3.0 - 0.02, 1e-9) << "backed 2 cm";
-  for (int i = 0; i < 40 && r.outcome == Outcome::running; ++i) r = env->step(0.0, -0.2);
-  ASSERT_EQ(r.outcome, Outcome::collision);
-  EXPECT_FALSE(env->contact()->ego_at_fault);
-
-  auto pallet = parse_scenario(head + "obstacles:\n  - {x: 2.2, y: 0, r: 0.3}\n");
-  ASSERT_TRUE(pallet.ok());
-  auto env2 = Environment::create(*pallet, {});
-  ASSERT_TRUE(env2.ok());
-  r = {};
-  for (int i = 0; i < 40 && r.outcome == Outcome::running; ++i) r = env2->step(0.0, -0.2);
-  ASSERT_EQ(r.outcome, Outcome::collision);
-  EXPECT_TRUE(env2->contact()->ego_at_fault);
+  const auto cart = contact_when_driven(head + "  - {x: 4.2, y: 0, r: 0.3, vx: -0.5}\n", -0.2, 40);
+  ASSERT_TRUE(cart.has_value()) << "the cart catches the reversing AGV up";
+  EXPECT_FALSE(cart->ego_at_fault);
+  const auto pallet = contact_when_driven(head + "  - {x: 2.2, y: 0, r: 0.3}\n", -0.2, 40);
+  ASSERT_TRUE(pallet.has_value()) << "the AGV backs into the pallet";
+  EXPECT_TRUE(pallet->ego_at_fault);
 }
 
 }  // namespace
