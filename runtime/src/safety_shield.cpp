@@ -46,17 +46,23 @@ ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, 
   std::array<int, 256> order{};
   for (int k = 0; k < fam.n; ++k) gap[k] = std::abs(fam.curvature(k) - action.curvature), order[k] = k;
   std::sort(order.begin(), order.begin() + fam.n, [&](int a, int b) { return gap[a] < gap[b] || (gap[a] == gap[b] && a < b); });
-  int take = -1;
+  int take = -1, slow = -1;
+  double slow_speed = 0.0;
   for (int i = 0; i < fam.n; ++i) {
     const int k = order[i];
-    if (k == action.k) continue;  // blocked: the reason the shield is here
     const double free = builder.free_lengths_for(fam.curvature(k)).collision;
+    if (slow < 0 && cfg.slow_down) {
+      const double v = std::min(action.speed, cfg.speed_for(free));
+      if (v >= cfg.slow_min_speed) slow = k, slow_speed = v;
+    }
+    if (k == action.k) continue;  // blocked at its speed: the reason the shield is here
     if (free >= ds.length) {
       take = k;
       break;
     }
     if (take < 0 && free >= needed) take = k;
   }
+  if (take < 0 && slow >= 0) take = slow, r.speed = slow_speed;
   if (take >= 0) {
     r.k = take;
     r.curvature = fam.curvature(take);

@@ -114,7 +114,9 @@ TEST(Planner, ShieldSwervesToTheNearestClearTentacle) {
 
 // The shield's choice, by its definition: of the family, the tentacle nearest
 // the chosen one in curvature (the lower k on a tie) whose D_s is clear along
-// its whole length, else the nearest clear for the braking distance, else stop.
+// its whole length, else the nearest clear for the braking distance, else the
+// nearest (the chosen one too) clear for the braking distance of a speed no
+// lower than slow_min_speed, at the highest such speed; else stop.
 ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b, const Action& a) {
   ShieldResult r{false, false, a.k, a.curvature, a.speed, {}};
   const double length = b.spec().zones.collision.length, needed = std::min(cfg.braking_distance(a.speed), length);
@@ -132,6 +134,17 @@ ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b
       return r;
     }
   }
+  int best = -1;
+  double best_gap = std::numeric_limits<double>::infinity(), best_speed = 0.0;
+  for (int k = 0; k < a.family.n && cfg.slow_down; ++k) {
+    const double gap = std::abs(a.family.curvature(k) - a.curvature);
+    const double v = std::min(a.speed, cfg.speed_for(b.free_lengths_for(a.family.curvature(k)).collision));
+    if (v >= cfg.slow_min_speed && gap < best_gap) best = k, best_gap = gap, best_speed = v;
+  }
+  if (best >= 0) {
+    r.k = best, r.curvature = a.family.curvature(best), r.speed = best_speed;
+    return r;
+  }
   r.speed = 0.0;
   return r;
 }
@@ -145,7 +158,7 @@ TEST(Planner, TheShieldTakesWhatItsDefinitionTakes) {
   std::vector<float> state(cfg.spec.size());
   std::mt19937 gen(21);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int swerved = 0, stopped = 0, short_swerves = 0;
+  int swerved = 0, stopped = 0, short_swerves = 0, slowed = 0;
   for (int q = 0; q < 600; ++q) {
     const Pose2 pose{2, 0.6 * (u(gen) - 0.5), 0.6 * (u(gen) - 0.5)};
     std::vector<Circle> circles;
@@ -164,12 +177,13 @@ TEST(Planner, TheShieldTakesWhatItsDefinitionTakes) {
     ASSERT_EQ(got.k, want.k) << q;
     ASSERT_EQ(got.speed, want.speed) << q;
     ASSERT_EQ(got.curvature, want.curvature) << q;
-    swerved += got.intervened && got.speed > 0.0, stopped += got.speed == 0.0;
+    swerved += got.intervened && got.speed > 0.0, stopped += got.speed == 0.0, slowed += got.speed > 0.0 && got.speed < a.speed;
     short_swerves += got.intervened && got.speed > 0.0 && builder.free_lengths_for(got.curvature).collision < cfg.spec.zones.collision.length;
   }
 
   EXPECT_GT(swerved, 40) << "the scenes make the shield swerve";
   EXPECT_GT(short_swerves, 20) << "also where only the braking distance is clear";
+  EXPECT_GT(slowed, 20) << "slow down";
   EXPECT_GT(stopped, 20) << "and stop";
 }
 
@@ -178,11 +192,33 @@ TEST(Planner, ShieldStopsWhenNothingIsClear) {
   auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
   const GlobalPath path = straight_path();
   const Pose2 pose{2, 0, 0};
-  const auto scan = scan_of(cfg, pose, {{{2.75, 0.0}, 0.3}});  // right in front of the body
+  const auto scan = scan_of(cfg, pose, {{{2.65, 0.0}, 0.3}});  // touching the body's front: not even a creep stops in time
   const Decision d = planner->decide(scan, pose, path, 0.5, -1);
   EXPECT_TRUE(d.shield_intervened);
   EXPECT_TRUE(d.stop);
   EXPECT_EQ(d.speed, 0.0);
+}
+
+// Where only a slower speed stops in time, the shield slows down to it
+// (Nav2's collision monitor's slowdown); switched off, it stops there.
+TEST(Planner, ShieldSlowsDownWhereOnlyASlowerSpeedStopsInTime) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  const Pose2 pose{2, 0, 0};
+  const auto scan = scan_of(cfg, pose, {{{2.75, 0.0}, 0.3}});  // 0.15 m in front of the body
+  auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+  const Decision d = planner->decide(scan, pose, path, 0.5, -1);
+  ASSERT_TRUE(d.status.ok());
+  EXPECT_TRUE(d.shield_intervened);
+  EXPECT_EQ(d.reason, DecisionReason::driving);
+  EXPECT_GE(d.speed, cfg.shield.slow_min_speed);
+  EXPECT_LT(d.speed, 0.5);
+  EXPECT_LE(cfg.shield.braking_distance(d.speed), planner->state_builder().free_lengths_for(d.curvature).collision + 1e-9)
+      << "it stops in time at the speed it took";
+  EXPECT_NEAR(cfg.shield.braking_distance(cfg.shield.speed_for(0.6)), 0.6, 1e-12) << "speed_for inverts braking_distance";
+  cfg.shield.slow_down = false;
+  auto strict = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+  EXPECT_EQ(strict->decide(scan, pose, path, 0.5, -1).reason, DecisionReason::shield_stop);
 }
 
 TEST(Planner, NanScanIsUnknownAndStopsNeverPropagates) {

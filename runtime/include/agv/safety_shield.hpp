@@ -3,7 +3,11 @@
 // and before a command leaves the planner. If the chosen tentacle's
 // collision zone D_s meets an obstacle or an edge within braking distance,
 // take the nearest tentacle by curvature whose D_s is fully clear, else the
-// nearest that is clear for the braking distance, else stop.
+// nearest that is clear for the braking distance, else the nearest (the
+// chosen one too) on which a lower speed stops in time, at that speed (no
+// slower than slow_min_speed), else stop. Slowing lets the AGV through gaps
+// that leave less room than braking from cruise speed needs: beside a pallet
+// in a narrow aisle it used to stop short for good.
 //
 // Motion-aware: a return ahead (within ttc_half_angle of the heading) that
 // moves towards the AGV by itself (StateBuilder::sector_closing, the AGV's own
@@ -11,6 +15,8 @@
 // time_to_contact seconds until it reaches the body, stops the AGV: a person
 // walking into the aisle is waited for, whatever the policy chose. It stays
 // a veto: the shield never drives where the policy did not choose to.
+#include <cmath>
+
 #include "agv/action.hpp"
 #include "agv/state_builder.hpp"
 
@@ -33,10 +39,22 @@ struct ShieldConfig {
   // that flickers (a real scanner's dropouts) is gone at the next scan.
   double closing_hold = 1.0;      // [s]
   double hold_min_closing = 0.6;  // [m/s]
+  // Where no tentacle is clear for the braking distance at the chosen speed,
+  // slow down (after Nav2's collision monitor's slowdown) on the nearest that
+  // is clear for it at a lower speed, no slower than slow_min_speed; else stop.
+  bool slow_down = true;
+  double slow_min_speed = 0.1;  // [m/s]
 
   // Free D_s length needed to stop in time from speed v.
   double braking_distance(double v) const {
     return body_front + margin + v * latency + v * v / (2.0 * max_deceleration);
+  }
+  // The highest speed whose braking distance fits in `free` metres of D_s
+  // (braking_distance solved for v); 0 when not even standing fits.
+  double speed_for(double free) const {
+    const double room = free - body_front - margin;
+    if (!(room > 0.0)) return 0.0;
+    return max_deceleration * (std::sqrt(latency * latency + 2.0 * room / max_deceleration) - latency);
   }
 };
 
