@@ -269,6 +269,17 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
   EXPECT_NE(beyond.err.find("the suite has 6 scenarios (0..5)"), std::string::npos) << beyond.err;
 }
 
+TEST(AgvEval, APictureIsOfOneScenario) {
+  const std::string png = std::string(AGV_TEST_TMP) + "/eval_one.png";
+  std::filesystem::remove(png);
+  const CommandResult many = agv("eval --planner tentacle-rule --suite random-static --episodes 3 --png " + png);
+  EXPECT_EQ(many.exit_code, 2);
+  EXPECT_NE(many.err.find("--png needs a single-scenario suite"), std::string::npos) << many.err;
+  EXPECT_FALSE(std::filesystem::exists(png));
+  ASSERT_EQ(agv("eval --planner all --suite random-static --episodes 3 --pick 1 --png " + png).exit_code, 0);
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+}
+
 TEST(AgvEval, AVideoOfOneEpisodeOfOnePlanner) {
   const std::string video = std::string(AGV_TEST_TMP) + "/eval.avi";
   std::filesystem::remove(video);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <nlohmann/json.hpp>
 
@@ -153,6 +154,14 @@ int run_eval(const EvalArgs& a) {
   const bool single = scenarios.size() == 1;
   if (!a.video.empty() && (!single || planners.size() != 1))
     return fail({StatusCode::invalid_argument, "--video needs one scenario (--scenario, or --suite with --pick) and one planner"});
+  if (!a.png.empty() && !single) return fail({StatusCode::invalid_argument, "--png needs a single-scenario suite"});
+  // The one scenario as it starts, drawn under the tracks of --png and --video.
+  std::optional<sim::Environment> scene;
+  if (!a.video.empty() || !a.png.empty()) {
+    auto env = sim::Environment::create(scenarios[0], {});
+    if (!env.ok()) return fail(env.status());
+    scene.emplace(std::move(env).value());
+  }
   std::vector<std::pair<std::string, nlohmann::json>> rows;
   std::vector<std::pair<std::string, std::vector<eval::EpisodeMetrics>>> per_planner;
   std::vector<viz::TrajectoryLayer> layers;
@@ -166,10 +175,8 @@ int run_eval(const EvalArgs& a) {
                                   {.fan_every = single ? 30 : 0, .record_frames = single && (!a.video.empty() || !a.png.empty())});
     if (!summary.ok()) return fail(summary.status());
     if (!a.video.empty()) {
-      auto env = sim::Environment::create(scenarios[0], {});
-      if (!env.ok()) return fail(env.status());
       const std::string title = scenarios[0].name + "  planner " + planners[i] + "  outcome " + sim::to_string(records[0].outcome);
-      if (Status s = viz::write_video(a.video, *env, records[0], {60.0, title}); !s.ok()) return fail(s);
+      if (Status s = viz::write_video(a.video, *scene, records[0], {60.0, title}); !s.ok()) return fail(s);
     }
     per_planner.emplace_back(planners[i], summary->per_episode);
     nlohmann::json j = summary_json(*summary);
@@ -183,10 +190,7 @@ int run_eval(const EvalArgs& a) {
   }
 
   if (!a.png.empty()) {
-    if (!single) return fail({StatusCode::invalid_argument, "--png needs a single-scenario suite"});
-    auto env = sim::Environment::create(scenarios[0], {});
-    if (!env.ok()) return fail(env.status());
-    const cv::Mat img = viz::render_scene(*env, layers, fans, {90.0, scenarios[0].name + "  (tentacle fan: " + planners[0] + ")"}, frames);
+    const cv::Mat img = viz::render_scene(*scene, layers, fans, {90.0, scenarios[0].name + "  (tentacle fan: " + planners[0] + ")"}, frames);
     if (Status s = viz::write_png(a.png, img); !s.ok()) return fail(s);
   }
   if (!a.csv.empty()) {
