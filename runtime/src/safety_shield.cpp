@@ -34,7 +34,8 @@ ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, 
   }
   const Band& ds = builder.spec().zones.collision;
   const double needed = std::min(cfg.braking_distance(action.speed), ds.length);
-  if (builder.free_lengths_for(action.curvature).collision >= needed) return r;
+  const double chosen_free = builder.free_lengths_for(action.curvature).collision;
+  if (chosen_free >= needed) return r;
 
   r.intervened = true;
   // The family by nearness in curvature to the chosen tentacle (ties: the
@@ -50,7 +51,7 @@ ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, 
   double slow_speed = 0.0;
   for (int i = 0; i < fam.n; ++i) {
     const int k = order[i];
-    const double free = builder.free_lengths_for(fam.curvature(k)).collision;
+    const double free = k == action.k ? chosen_free : builder.free_lengths_for(fam.curvature(k)).collision;
     if (slow < 0 && cfg.slow_down) {
       const double v = std::min(action.speed, cfg.speed_for(free));
       if (v >= cfg.slow_min_speed) slow = k, slow_speed = v;
