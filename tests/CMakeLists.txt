@@ -90,6 +90,7 @@ if(AGV_BUILD_TRAINER)
     learn/replay_buffer_test.cpp
     learn/checkpoint_test.cpp
     learn/self_play_test.cpp
+    learn/collector_test.cpp
     learn/train_config_test.cpp
     service/training_service_test.cpp
     eval/evaluation_test.cpp

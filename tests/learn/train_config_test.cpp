@@ -81,6 +81,22 @@ TEST(TrainConfig, TheScenesBelongToTheConfig) {
   EXPECT_NE(moving->describe(), mixed->describe());
 }
 
+// env.shield: training through the vehicle's shield is another run; off, a
+// checkpoint written before the key existed still resumes.
+TEST(TrainConfig, TrainingThroughTheShieldBelongsToTheConfig) {
+  auto plain = parse_train_config("seed: 3\n", "p.yaml");
+  auto shielded = parse_train_config("seed: 3\nenv:\n  shield: true\n", "s.yaml");
+  auto off = parse_train_config("seed: 3\nenv:\n  shield: false\n", "o.yaml");
+  ASSERT_TRUE(plain.ok() && shielded.ok() && off.ok()) << shielded.status().to_string();
+  EXPECT_FALSE(plain->shield);
+  EXPECT_TRUE(shielded->shield);
+  EXPECT_EQ(plain->describe(), off->describe());
+  EXPECT_NE(plain->describe(), shielded->describe());
+  auto typo = parse_train_config("env:\n  shield: yes please\n", "t.yaml");
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.status().message().find("env.shield"), std::string::npos) << typo.status().message();
+}
+
 TEST(TrainConfig, EachKindIsDrawnInItsWeightsShare) {
   const std::vector<SceneKind> kinds{{3.0, {}, {}}, {1.0, {}, {}}};
   EXPECT_EQ(pick_scene_kind(kinds, 0.0), 0u);

@@ -7,6 +7,8 @@ algo: td3                # ddpg (the paper's eqs. 5-7) | td3 (twin critics, dela
 
 env:
   envs_per_worker: 8     # environments each worker thread steps in lockstep
+  shield: false          # train through the vehicle's safety shield: the ego's action passes it before the simulator
+                         # (the replay keeps the policy's own action), and validation drives as drl+shield
   # Random training scenarios (Table 2: 10 m x 2 m aisle, 0.5 m obstacles, 5 m local target)
   obstacles_min: 1
   obstacles_max: 3

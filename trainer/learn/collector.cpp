@@ -6,10 +6,11 @@
 namespace agv::learn {
 
 Collector::Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfig& env_cfg,
-                     const ActionDecodeConfig& action, std::uint64_t seed)
+                     const ActionDecodeConfig& action, std::uint64_t seed, bool shield)
     : kinds_(std::move(kinds)), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)),
       builders_(static_cast<std::size_t>(envs), StateBuilder(spec_)), rng_(seed),
       current_(std::make_shared<CurrentActor>(CurrentActor{nullptr, &rng_})) {
+  shield_.enabled = shield;
   ranges_.resize(spec_.laser.beams);
   next_state_.resize(spec_.size());
   states_.resize(spec_.size(), envs);
@@ -76,7 +77,9 @@ void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, s
     const auto col = static_cast<Eigen::Index>(i);
     const std::span<const float> a(actions_.col(col).data(), static_cast<std::size_t>(action_.size()));
     const Action act = decode_action(a, action_);
-    const sim::StepResult r = envs_[i].step(act.curvature, act.speed);
+    // builders_[i] holds the scan of states_ column i (observe ran on it last).
+    const ShieldResult shielded = apply_shield(shield_, builders_[i], act);
+    const sim::StepResult r = envs_[i].step(shielded.curvature, shielded.speed);
     observe(i, next_state_);
     // Only contact ends the return: success and timeout bootstrap, because
     // the AGV drives on along its global path after the local target.

@@ -3,10 +3,19 @@
 // exploration noise (eq. 5) and inserts every transition into the replay
 // buffer. Other AGVs of a scene drive as their planner says, "self" with the
 // same actor (learn/self_play.hpp). One collector per worker thread; deterministic given its seed.
+//
+// With the shield on (env.shield) the ego's action passes the vehicle's safety
+// shield (agv/safety_shield.hpp) before the simulator, as it does on a
+// vehicle, and the replay keeps the action the policy chose: the shield is
+// then part of the environment whose returns the critic learns, so the policy
+// is trained for the way it is driven (shielded RL, Alshiekh et al. 2018, the
+// shield "post-posed"). Recovery and backing up stay out: they act after
+// seconds of standing, which the waiting cost already prices.
 #include <functional>
 #include <vector>
 
 #include "agv/action.hpp"
+#include "agv/safety_shield.hpp"
 #include "agv/state_builder.hpp"
 #include "learn/mlp.hpp"
 #include "learn/replay_buffer.hpp"
@@ -27,7 +36,7 @@ class Collector {
  public:
   // Each episode's scene is drawn from `kinds` by weight.
   Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfig& env_cfg,
-            const ActionDecodeConfig& action, std::uint64_t seed);
+            const ActionDecodeConfig& action, std::uint64_t seed, bool shield = false);
   Collector(const Collector&) = delete;  // its self-play AGVs hold its rng
   Collector& operator=(const Collector&) = delete;
 
@@ -48,6 +57,7 @@ class Collector {
   std::vector<SceneKind> kinds_;
   sim::EnvConfig env_cfg_;
   ActionDecodeConfig action_;
+  ShieldConfig shield_;  // the vehicle's defaults; enabled = env.shield
   StateSpec spec_;
   std::vector<StateBuilder> builders_;  // one per environment: S_motion is each one's own history
   sim::Rng rng_;

@@ -42,6 +42,7 @@ std::string TrainConfig::describe() const {
     << ";batch=" << learner.batch_size << ";buffer=" << buffer_size << ";warmup=" << warmup_steps
     << ";ratio=" << inserts_per_update << ";reward=" << reward.w_tangent << "," << reward.w_normal << "," << reward.collision << ","
     << reward.w_zone << "," << reward.stop_cost << ";state=v" << state_version;
+  if (shield) o << ";shield";  // only when on, so that earlier checkpoints resume
   // The scenes and the validation only when they differ from the defaults,
   // so that checkpoints of default runs written before these keys resume.
   if (const std::string scenes = describe_scenes(scene_kinds()); scenes != describe_scenes(TrainConfig{}.scene_kinds()))
@@ -159,10 +160,11 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     c.learner.td3 = algo == "td3";
     if (top.has("env")) {
       std::vector<const char*> keys = kSceneKeys;
-      keys.insert(keys.end(), {"envs_per_worker", "state_version", "mixture"});
+      keys.insert(keys.end(), {"envs_per_worker", "state_version", "shield", "mixture"});
       const config::Section e(top.child("env"), "env", path, keys);
       e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
       e.integer("state_version", c.state_version, 1, agv::StateSpec::kLatestVersion);
+      e.boolean("shield", c.shield);
       read_scene_keys(e, c.scenarios);
       c.maps = read_maps(e, path, {});
       if (e.has("mixture")) c.mixture = read_mixture(e, c.scenarios, c.maps, path);

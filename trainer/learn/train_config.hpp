@@ -41,6 +41,9 @@ struct TrainConfig {
   std::vector<SceneKind> mixture;       // env.mixture: empty = every scene from `scenarios` (and `maps`)
   sim::RewardConfig reward;
   int state_version = 1;  // env.state_version: 2 adds S_motion (per-sector range rates)
+  // env.shield: the ego's actions pass the vehicle's safety shield before the
+  // simulator (learn/collector.hpp) and validation drives as drl+shield.
+  bool shield = false;
   LearnerConfig learner;
   std::size_t buffer_size = 1000000;
   long warmup_steps = 5000;

@@ -38,7 +38,7 @@ Result<ExportedModel> export_and_evaluate(const ModelExportConfig& cfg, const le
   for (const std::string& path : {e.path, cfg.out_dir + "/actor.onnx"})
     if (Status s = files::write_file_atomic(path, e.onnx); !s.ok()) return s;
   if (!cfg.validation.empty()) {
-    auto summary = eval::evaluate_model(*model, cfg.validation, false);
+    auto summary = eval::evaluate_model(*model, cfg.validation, cfg.validate_with_shield);
     if (!summary.ok()) return Status{summary.status().code(), "validation of " + e.path + ": " + summary.status().message()};
     e.eval_success = summary->success_rate;
   }

@@ -32,6 +32,7 @@ struct ModelExportConfig {
   // Held-out scenes every export is judged on (eval::validation_mix), empty:
   // no evaluation. Every timeout counts as a failure.
   std::vector<sim::Scenario> validation;
+  bool validate_with_shield = false;  // judged as drl+shield (a run trained with env.shield), else as drl
   std::map<std::string, std::string> metadata;  // algorithm, seed, ...
 };
 

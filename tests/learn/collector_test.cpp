@@ -1,0 +1,62 @@
+// The collector: with env.shield the ego's actions pass the vehicle's safety
+// shield before the simulator, while the replay keeps what the policy chose.
+#include "learn/collector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace agv::learn {
+namespace {
+
+// Keeps the actions and how transitions ended.
+class RecordingSink : public TransitionSink {
+ public:
+  void insert(const Transition& t) override {
+    actions.emplace_back(t.a.begin(), t.a.end());
+    terminals += t.terminal;
+  }
+  std::vector<std::vector<float>> actions;
+  int terminals = 0;
+};
+
+struct Collected {
+  std::map<sim::Outcome, int> outcomes;
+  RecordingSink sink;
+};
+
+// 600 steps of 4 straight aisles with 1-3 obstacles, the actor always on the
+// middle tentacle at cruise speed: straight into whatever stands ahead.
+Collected collect_straight_ahead(bool shield) {
+  sim::RandomScenarioConfig rc;
+  rc.curve_probability = 0.0;
+  Collector c(4, {{1.0, rc, {}}}, sim::EnvConfig{}, ActionDecodeConfig{}, 11, shield);
+  const std::vector<float> ahead{0.0f, 0.0f, 0.0f, -1.0f};
+  const Collector::Actor actor = [&](const Matrix&, Matrix& out) {
+    for (Eigen::Index col = 0; col < out.cols(); ++col)
+      for (Eigen::Index row = 0; row < out.rows(); ++row) out(row, col) = ahead[static_cast<std::size_t>(row)];
+  };
+  Collected got;
+  std::vector<EpisodeResult> finished;
+  for (int i = 0; i < 600; ++i) c.step(&actor, 0.0, got.sink, finished);
+  for (const EpisodeResult& e : finished) ++got.outcomes[e.outcome];
+  return got;
+}
+
+TEST(Collector, WithTheShieldTheEgoDrivesAsAVehicleDoes) {
+  const Collected off = collect_straight_ahead(false);
+  const Collected on = collect_straight_ahead(true);
+  EXPECT_GT(off.outcomes.count(sim::Outcome::collision) ? off.outcomes.at(sim::Outcome::collision) : 0, 3)
+      << "without the shield, straight ahead meets the obstacles";
+  EXPECT_EQ(on.outcomes.count(sim::Outcome::collision), 0u) << "the shield turns or stops the AGV before any obstacle";
+  EXPECT_EQ(on.outcomes.count(sim::Outcome::edge), 0u) << "and never onto an aisle edge";
+  EXPECT_EQ(on.sink.terminals, 0);
+  EXPECT_GT(on.outcomes.count(sim::Outcome::success) ? on.outcomes.at(sim::Outcome::success) : 0, 3)
+      << "the shield's tentacles take it past the obstacles";
+  // The replay learns what the policy proposed, not what the shield made of it.
+  ASSERT_EQ(on.sink.actions.size(), 600u * 4u);
+  for (const std::vector<float>& a : on.sink.actions) EXPECT_EQ(a, (std::vector<float>{0.0f, 0.0f, 0.0f, -1.0f}));
+}
+
+}  // namespace
+}  // namespace agv::learn
