@@ -80,9 +80,10 @@ TEST(ObstacleMotion, AContactIsTheEgosFaultOnlyWhenItDroveIntoIt) {
   EXPECT_TRUE(pallet->ego_at_fault);
 }
 
-// Backing up: the ego reverses along its heading; backing away from a cart
-// that catches it up is not its fault, backing into a pallet behind it is.
-TEST(ObstacleMotion, BackingUpIntoSomethingIsTheEgosFaultAwayFromItIsNot) {
+// Backing up: the ego reverses along its heading, under its rear safety
+// field as every AGV here does; backing away from a cart that catches it up
+// is not its fault.
+TEST(ObstacleMotion, BackingUpIsUnderTheRearSafetyFieldAndAwayFromACartIsNoFault) {
   const std::string head = "aisle_width: 2.0\npath: [[0, 0], [12, 0]]\nstart: {x: 3, y: 0}\nobstacles:\n";
   auto sc = parse_scenario(head + "  - {x: 9, y: 0, r: 0.3}\n");
   ASSERT_TRUE(sc.ok());
@@ -93,9 +94,18 @@ TEST(ObstacleMotion, BackingUpIntoSomethingIsTheEgosFaultAwayFromItIsNot) {
   const auto cart = contact_when_driven(head + "  - {x: 4.2, y: 0, r: 0.3, vx: -0.5}\n", -0.2, 40);
   ASSERT_TRUE(cart.has_value()) << "the cart catches the reversing AGV up";
   EXPECT_FALSE(cart->ego_at_fault);
-  const auto pallet = contact_when_driven(head + "  - {x: 2.2, y: 0, r: 0.3}\n", -0.2, 40);
-  ASSERT_TRUE(pallet.has_value()) << "the AGV backs into the pallet";
-  EXPECT_TRUE(pallet->ego_at_fault);
+  // A pallet 0.6 m behind the rear face: the field stops the AGV short of it.
+  auto behind = parse_scenario(head + "  - {x: 2.1, y: 0, r: 0.3}\n");
+  ASSERT_TRUE(behind.ok());
+  auto backing = Environment::create(*behind, {});
+  ASSERT_TRUE(backing.ok());
+  StepResult r;
+  for (int i = 0; i < 60 && r.outcome == Outcome::running; ++i) r = backing->step(0.0, -0.2);
+  EXPECT_EQ(r.outcome, Outcome::running) << "no contact: " << (backing->contact() ? backing->contact()->with : "");
+  const double gap = backing->pose().x - 0.3 - (2.1 + 0.3);  // rear face to the pallet's rim
+  EXPECT_GT(gap, 0.0);
+  EXPECT_LT(gap, 0.15) << "it backed up to the field's margin, then stood";
+  EXPECT_LT(r.reward.wait, 0.0) << "standing behind the field costs the waiting cost";
 }
 
 }  // namespace

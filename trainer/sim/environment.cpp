@@ -161,19 +161,19 @@ DriveCommand Environment::drive_agent(std::size_t i) {
   DriveCommand c = a.driver->drive({a.pose, a.speed_now, a.path, ranges, a.path.length(), time_s()});
   if (!std::isfinite(c.curvature) || !std::isfinite(c.speed) || c.speed < -a.speed) c = {};  // backing up no faster than it cruises
   if (protective_field_blocked(field_, cfg_.body, cfg_.laser, ranges, c.speed)) c.speed = 0.0;
-  if (c.speed < 0.0 && rear_field_blocked(i, -c.speed * cfg_.dt + field_.margin)) c.speed = 0.0;
+  if (c.speed < 0.0 && rear_field_blocked(static_cast<int>(i), -c.speed * cfg_.dt + field_.margin)) c.speed = 0.0;
   return c;
 }
 
-// The rear safety field of AGV i (a scanner behind, as AGVs that reverse
-// have): its body `distance` further back touches something.
-bool Environment::rear_field_blocked(std::size_t i, double distance) const {
-  const Pose2 back = drive_arc(agvs_[i].pose, 0.0, -distance);
+// The rear safety field of AGV `agv` (kEgo: the ego), a scanner behind as
+// AGVs that reverse have: its body `distance` further back touches something.
+bool Environment::rear_field_blocked(int agv, double distance) const {
+  const Pose2 back = drive_arc(agv == kEgo ? pose_ : agvs_[static_cast<std::size_t>(agv)].pose, 0.0, -distance);
   for (const Circle& c : circles_)
     if (overlaps(cfg_.body, back, c)) return true;
-  if (overlaps(cfg_.body, back, cfg_.body, pose_)) return true;
+  if (agv != kEgo && overlaps(cfg_.body, back, cfg_.body, pose_)) return true;
   for (std::size_t j = 0; j < agvs_.size(); ++j)
-    if (j != i && overlaps(cfg_.body, back, cfg_.body, agvs_[j].pose)) return true;
+    if (static_cast<int>(j) != agv && overlaps(cfg_.body, back, cfg_.body, agvs_[j].pose)) return true;
   for (std::size_t k = 0; k < wall_count_; ++k)
     if (overlaps(cfg_.body, back, segments_[k])) return true;
   return false;
@@ -246,6 +246,7 @@ StepResult Environment::step(double curvature, double speed) {
     return r;
   }
   if (!std::isfinite(curvature) || !std::isfinite(speed)) curvature = 0.0, speed = 0.0;  // unusable command: stop
+  if (speed < 0.0 && rear_field_blocked(kEgo, -speed * cfg_.dt + field_.margin)) speed = 0.0;
   const RewardConfig& w = cfg_.reward;
   r.zone = classify(zone_contacts(curvature));
   // r^D scores the tentacle the AGV follows; a stopped AGV follows none (and

@@ -123,7 +123,8 @@ class Environment {
   // Exact eq. (4) contacts of a tentacle of `curvature` from the current pose,
   // against the true obstacles, other AGVs and aisle edges.
   ZoneContacts zone_contacts(double curvature) const;
-  // Drive one step along `curvature` at `speed` (0 = stop, < 0 = backing up).
+  // Drive one step along `curvature` at `speed` (0 = stop, < 0 = backing up:
+  // under the ego's rear safety field, as every AGV here reverses).
   StepResult step(double curvature, double speed);
 
  private:
@@ -131,7 +132,8 @@ class Environment {
   void move_others();
   bool near_an_agv(const Circle& c) const;
   DriveCommand drive_agent(std::size_t i);
-  bool rear_field_blocked(std::size_t i, double distance) const;
+  static constexpr int kEgo = -1;
+  bool rear_field_blocked(int agv, double distance) const;  // agv: an index into agvs_, or kEgo
   void record_agent_contacts();
   void gather_geometry();
   // The walls an AGV at `p` can see or touch: the aisle edges, or the map's
