@@ -423,8 +423,8 @@ TEST(Planner, RecoveryDrivesOnWhenThePolicyStandsWithAClearWay) {
 
 // Standing while something comes at it, the AGV backs straight up over the
 // ground it came over (agv/back_up.hpp); never where it has not been, never
-// into a return it remembers, never when off. With when_shut it also backs
-// out of a dead end once recovery finds nothing clear.
+// into a return it remembers, never when off. With when_shut (the default) it
+// also backs out of a dead end once recovery finds nothing clear.
 TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
   PlannerConfig cfg;
   const GlobalPath path = straight_path();
@@ -481,11 +481,10 @@ TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
   EXPECT_FALSE(run(off, true, cart, 1.5).backed());
   // A wall across the aisle: recovery finds nothing clear after stuck_after.
   const auto wall = [](int) { return std::vector<Circle>{{{2.55, -0.6}, 0.3}, {{2.55, 0.0}, 0.3}, {{2.55, 0.6}, 0.3}}; };
-  EXPECT_FALSE(run(cfg, true, wall, 3.0).backed()) << "when_shut is off by default";
-  PlannerConfig shut = cfg;
-  shut.back_up.when_shut = true;
-  const Run dead_end = run(shut, true, wall, 3.0);
-  EXPECT_TRUE(dead_end.backed());
+  EXPECT_TRUE(run(cfg, true, wall, 3.0).backed()) << "when_shut is on by default";
+  PlannerConfig wait = cfg;
+  wait.back_up.when_shut = false;
+  EXPECT_FALSE(run(wait, true, wall, 3.0).backed()) << "without when_shut a dead end is waited in";
 }
 
 // A stop for something closing in fast holds for shield.closing_hold: a

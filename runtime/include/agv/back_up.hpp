@@ -7,10 +7,11 @@
 //     come `approach` nearer than when it stopped and lies within
 //     `approach_within` (something drives or walks at it; standing still
 //     only waits to be hit), and
-//   - with `when_shut`, when recovery (agv/recovery.hpp) found no tentacle
-//     clear after the AGV stood for recovery.stuck_after. Off by default:
-//     in the simulator's suites it helped little and cost narrow passages,
-//     which recovery's creeping gets through in the end (README).
+//   - with `when_shut` (on by default), when recovery (agv/recovery.hpp)
+//     found no tentacle clear after the AGV stood for recovery.stuck_after:
+//     two AGVs nose to nose in the one gap beside an obstacle otherwise
+//     stand for good (README: a point or two gained in the suites with other
+//     AGVs, no collision, since the simulator's ego has its rear field too).
 // Only over ground its body came over within the rear memory's keep_for
 // (agv/rear_memory.hpp), and only while no return, remembered or in this
 // scan, lies in the box the body sweeps (D_s's width, `margin` beyond the
@@ -26,7 +27,7 @@ namespace agv {
 
 struct BackUpConfig {
   bool enabled = true;
-  bool when_shut = false;        // also when recovery finds every tentacle blocked
+  bool when_shut = true;         // also when recovery finds every tentacle blocked
   double distance = 0.5;         // [m] per back-up
   double speed = 0.2;            // [m/s] of reversing
   double body_rear = 0.3;        // [m] from o to the rear face (L_r / 2)
