@@ -295,6 +295,54 @@ TEST(AgvEval, AVideoOfOneEpisodeOfOnePlanner) {
   EXPECT_GT(std::filesystem::file_size(video), 10000u);
 }
 
+// --decisions-csv: one row per decision of one episode, saying why it drove
+// or stood, and what the scan left free.
+TEST(AgvEval, ADecisionsCsvSaysWhyEveryStepDroveOrStood) {
+  const std::string csv = std::string(AGV_TEST_TMP) + "/decisions.csv";
+  std::filesystem::remove(csv);
+  const CommandResult suite = agv("eval --planner drl+shield --suite random-static --episodes 3 --decisions-csv " + csv);
+  EXPECT_EQ(suite.exit_code, 2);
+  EXPECT_NE(suite.err.find("--decisions-csv needs one scenario"), std::string::npos) << suite.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  const CommandResult r = agv("eval --planner drl+shield --scenario paper-straight --json --decisions-csv " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int steps = static_cast<int>(nlohmann::json::parse(r.out)["mean_steps"].get<double>());
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "planner,step,time_s,x,y,theta_rad,speed_mps,curvature_per_m,tentacle,reason,shield_intervened,free_ds_m,best_free_ds_m,nearest_return_m");
+  const std::set<std::string> reasons{"driving", "shield_stop", "policy_stop", "recovery", "backing_up", "arrived", "off_path", "bad_input"};
+  std::map<std::string, int> seen;
+  int rows = 0, blocked_ahead = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 14u) << line;
+    EXPECT_EQ(std::stoi(f[1]), rows++);
+    EXPECT_EQ(reasons.count(f[9]), 1u) << f[9];
+    ++seen[f[9]];
+    const double speed = std::stod(f[6]), free_ds = std::stod(f[11]), best = std::stod(f[12]);
+    if (f[9] == "shield_stop" || f[9] == "policy_stop") {
+      EXPECT_EQ(speed, 0.0) << line;
+    }
+    if (f[9] == "driving") {
+      EXPECT_GT(speed, 0.0) << line;
+    }
+    EXPECT_LE(free_ds, best + 1e-9) << "the longest free length is over the whole family: " << line;
+    blocked_ahead += free_ds < 1.5;
+  }
+  EXPECT_EQ(rows, steps) << "a row per decision";
+  EXPECT_GT(seen["driving"], 100);
+  EXPECT_GT(blocked_ahead, 0) << "the paper's obstacles stand in D_s at some decisions";
+  ASSERT_EQ(agv("eval --planner tentacle-rule --scenario paper-straight --decisions-csv " + csv).exit_code, 0);
+  std::ifstream rule(csv);
+  std::getline(rule, line);
+  std::getline(rule, line);
+  EXPECT_NE(line.find("tentacle-rule,0,0,"), std::string::npos) << line;
+  EXPECT_NE(line.find(",-,"), std::string::npos) << "a baseline gives no reason: " << line;
+}
+
 TEST(AgvFigures, AFolderNameWithQuotesAndSemicolonsIsJustAName) {
   // Once a shell command was built from --out: a quote ended the name and
   // whatever followed ran. The name must reach the file system as it is.

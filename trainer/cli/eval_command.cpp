@@ -24,7 +24,7 @@ namespace {
 
 struct EvalArgs {
   std::string model = files::data_path("models/agv_actor.onnx");
-  std::string scenario, suite, map, planner = "drl", csv, episodes_csv, png, video;
+  std::string scenario, suite, map, planner = "drl", csv, episodes_csv, decisions_csv, png, video;
   int episodes = -1;
   int pick = -1;  // only this scenario of the suite
   std::uint64_t seed = 1;
@@ -87,6 +87,23 @@ std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenar
           << csv_text(e.contact_with) << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
           << e.rms_lateral << "," << csv_text(e.nearest_at_end) << "," << json_number(e.gap_at_end) << "\n";
     }
+  return csv.str();
+}
+
+// One row per decision of one episode: where the AGV was, what it was told
+// and why, and what the scan left free (why a timeout stood).
+std::string decisions_csv(const std::string& planner, const eval::EpisodeRecord& rec, double dt) {
+  std::ostringstream csv;
+  csv << "planner,step,time_s,x,y,theta_rad,speed_mps,curvature_per_m,tentacle,reason,shield_intervened,free_ds_m,best_free_ds_m,"
+         "nearest_return_m\n";
+  for (std::size_t i = 0; i < rec.commands.size(); ++i) {
+    const policies::Command& c = rec.commands[i];
+    const Pose2& p = rec.trajectory[i];
+    const eval::FreeView& v = rec.free_views[i];
+    csv << planner << "," << i << "," << json_number(dt * static_cast<double>(i)) << "," << p.x << "," << p.y << "," << p.theta << ","
+        << c.speed << "," << c.curvature << "," << c.tentacle << "," << (*c.reason ? c.reason : "-") << "," << c.shield_intervened << ","
+        << v.free_ds << "," << v.best_free_ds << "," << v.nearest << "\n";
+  }
   return csv.str();
 }
 
@@ -154,6 +171,8 @@ int run_eval(const EvalArgs& a) {
   const bool single = scenarios.size() == 1;
   if (!a.video.empty() && (!single || planners.size() != 1))
     return fail({StatusCode::invalid_argument, "--video needs one scenario (--scenario, or --suite with --pick) and one planner"});
+  if (!a.decisions_csv.empty() && (!single || planners.size() != 1))
+    return fail({StatusCode::invalid_argument, "--decisions-csv needs one scenario (--scenario, or --suite with --pick) and one planner"});
   if (!a.png.empty() && !single) return fail({StatusCode::invalid_argument, "--png needs a single-scenario suite"});
   // The one scenario as it starts, drawn under the tracks of --png and --video.
   std::optional<sim::Environment> scene;
@@ -172,12 +191,15 @@ int run_eval(const EvalArgs& a) {
     if (!factory.ok()) return fail(factory.status());
     std::vector<eval::EpisodeRecord> records;
     auto summary = eval::evaluate(*factory, scenarios, {}, single ? &records : nullptr,
-                                  {.fan_every = single ? 30 : 0, .record_frames = single && (!a.video.empty() || !a.png.empty())});
+                                  {.fan_every = single ? 30 : 0, .record_frames = single && (!a.video.empty() || !a.png.empty()),
+                                   .record_free_views = !a.decisions_csv.empty()});
     if (!summary.ok()) return fail(summary.status());
     if (!a.video.empty()) {
       const std::string title = scenarios[0].name + "  planner " + planners[i] + "  outcome " + sim::to_string(records[0].outcome);
       if (Status s = viz::write_video(a.video, *scene, records[0], {60.0, title}); !s.ok()) return fail(s);
     }
+    if (!a.decisions_csv.empty())
+      if (Status s = files::write_file_atomic(a.decisions_csv, decisions_csv(planners[i], records[0], sim::EnvConfig{}.dt)); !s.ok()) return fail(s);
     per_planner.emplace_back(planners[i], summary->per_episode);
     nlohmann::json j = summary_json(*summary);
     if (single) {
@@ -243,6 +265,8 @@ Runner add_eval_command(CLI::App& app) {
   sub->add_option("--png", args->png, "Picture of a single-scenario suite with every planner's trajectory");
   sub->add_option("--csv", args->csv, "Also write the metrics to this CSV file");
   sub->add_option("--episodes-csv", args->episodes_csv, "Also write one row per episode and planner (outcome, contact, what stood nearest at the end)");
+  sub->add_option("--decisions-csv", args->decisions_csv,
+                  "Also write one row per decision of the one episode (pose, command, reason, the shield, free D_s)");
   sub->add_option("--pick", args->pick, "Only scenario I of the suite (0-based, the episodes CSV's 'episode'): then --png and --video apply")
       ->check(CLI::Range(0, 999999));
   sub->add_option("--video", args->video, "With one scenario and one planner: write the episode as a video (.avi, MJPG, 10 frames per second)");

@@ -1,5 +1,6 @@
 #include "eval/episode.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace agv::eval {
@@ -15,6 +16,16 @@ FanSnapshot snapshot(const sim::Environment& env, const TentacleFamily& fam, int
     f.classes.push_back(classify(env.zone_contacts(fam.curvature(k))));
   }
   return f;
+}
+
+FreeView free_view(const StateBuilder& builder, double curvature) {
+  FreeView v;
+  v.free_ds = builder.free_lengths_for(curvature).collision;
+  const TentacleFamily& fam = builder.spec().tentacles;
+  for (int k = 0; k < fam.n; ++k) v.best_free_ds = std::max(v.best_free_ds, builder.free_lengths_for(fam.curvature(k)).collision);
+  const auto r = builder.sector_range();
+  v.nearest = r.empty() ? 0.0 : *std::min_element(r.begin(), r.end());
+  return v;
 }
 
 }  // namespace
@@ -45,6 +56,7 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
     const policies::Command cmd = policy.act({ranges, builder, state, env.path(), env.pose(), env.goal_s(), env.time_s()});
     rec.decision_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     rec.commands.push_back(cmd);
+    if (opts.record_free_views) rec.free_views.push_back(free_view(builder, cmd.curvature));
     if (opts.fan_every > 0 && env.steps() % opts.fan_every == 0)
       rec.fans.push_back(snapshot(env, builder.spec().tentacles, cmd.tentacle));
     const sim::StepResult r = env.step(cmd.curvature, cmd.speed);

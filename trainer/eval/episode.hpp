@@ -24,6 +24,13 @@ struct SceneFrame {
   std::vector<Pose2> agvs;
 };
 
+// What the scan left free at a decision (why the AGV drove or stood): the
+// free length of D_s along the commanded tentacle and the longest over the
+// family, and the nearest return of any sector.
+struct FreeView {
+  double free_ds = 0.0, best_free_ds = 0.0, nearest = 0.0;  // [m]
+};
+
 struct EpisodeRecord {
   sim::Outcome outcome = sim::Outcome::running;
   std::optional<sim::Contact> contact;
@@ -35,6 +42,7 @@ struct EpisodeRecord {
   std::vector<FanSnapshot> fans;
   std::vector<float> states;  // every state_every-th state, one after the other
   std::vector<SceneFrame> frames;  // with record_frames: the start, then one per step
+  std::vector<FreeView> free_views;  // with record_free_views: one per decision
   // The other AGVs that drive themselves (not blind): how many, how many
   // reached their path end, how many touched anything.
   int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;
@@ -44,6 +52,7 @@ struct EpisodeOptions {
   int fan_every = 0;    // record the fan every this many steps (0: never)
   int state_every = 0;  // record the state every this many steps (0: never)
   bool record_frames = false;  // record every mover's position at every step
+  bool record_free_views = false;  // record a FreeView at every decision
 };
 
 EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, StateBuilder& builder,

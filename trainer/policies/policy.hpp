@@ -24,6 +24,8 @@ struct Command {
   double curvature = 0.0;  // [1/m]
   double speed = 0.0;      // [m/s]; 0 = stop
   int tentacle = -1;       // index in the reference family, when the policy picks one
+  const char* reason = "";  // why, where the policy says (agv::Planner: its DecisionReason)
+  bool shield_intervened = false;
 };
 
 class Policy {
