@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 namespace agv::learn {
@@ -14,9 +15,11 @@ class RecordingSink : public TransitionSink {
  public:
   void insert(const Transition& t) override {
     actions.emplace_back(t.a.begin(), t.a.end());
+    rewards.push_back(t.r);
     terminals += t.terminal;
   }
   std::vector<std::vector<float>> actions;
+  std::vector<float> rewards;
   int terminals = 0;
 };
 
@@ -27,10 +30,12 @@ struct Collected {
 
 // 600 steps of 4 straight aisles with 1-3 obstacles, the actor always on the
 // middle tentacle at cruise speed: straight into whatever stands ahead.
-Collected collect_straight_ahead(bool shield) {
+Collected collect_straight_ahead(bool shield, double shield_cost = 0.0) {
   sim::RandomScenarioConfig rc;
   rc.curve_probability = 0.0;
-  Collector c(4, {{1.0, rc, {}}}, sim::EnvConfig{}, ActionDecodeConfig{}, 11, shield);
+  sim::EnvConfig env;
+  env.reward.shield_cost = shield_cost;
+  Collector c(4, {{1.0, rc, {}}}, env, ActionDecodeConfig{}, 11, shield);
   const std::vector<float> ahead{0.0f, 0.0f, 0.0f, -1.0f};
   const Collector::Actor actor = [&](const Matrix&, Matrix& out) {
     for (Eigen::Index col = 0; col < out.cols(); ++col)
@@ -56,6 +61,16 @@ TEST(Collector, WithTheShieldTheEgoDrivesAsAVehicleDoes) {
   // The replay learns what the policy proposed, not what the shield made of it.
   ASSERT_EQ(on.sink.actions.size(), 600u * 4u);
   for (const std::vector<float>& a : on.sink.actions) EXPECT_EQ(a, (std::vector<float>{0.0f, 0.0f, 0.0f, -1.0f}));
+  // r^s: every step the shield changed the action costs shield_cost, the rest is the same.
+  const Collected priced = collect_straight_ahead(true, 0.5);
+  ASSERT_EQ(priced.sink.rewards.size(), on.sink.rewards.size());
+  int interventions = 0;
+  for (std::size_t i = 0; i < on.sink.rewards.size(); ++i) {
+    const float d = on.sink.rewards[i] - priced.sink.rewards[i];
+    EXPECT_TRUE(d == 0.0f || std::abs(d - 0.5f) < 1e-6f) << i << ": " << d;
+    interventions += d != 0.0f;
+  }
+  EXPECT_GT(interventions, 50) << "the shield turned the AGV round obstacles";
 }
 
 }  // namespace

@@ -92,6 +92,13 @@ TEST(TrainConfig, TrainingThroughTheShieldBelongsToTheConfig) {
   EXPECT_TRUE(shielded->shield);
   EXPECT_EQ(plain->describe(), off->describe());
   EXPECT_NE(plain->describe(), shielded->describe());
+  auto priced = parse_train_config("seed: 3\nenv:\n  shield: true\nreward:\n  shield_cost: 0.5\n", "c.yaml");
+  ASSERT_TRUE(priced.ok()) << priced.status().to_string();
+  EXPECT_DOUBLE_EQ(priced->reward.shield_cost, 0.5);
+  EXPECT_NE(priced->describe(), shielded->describe());
+  auto unshielded = parse_train_config("reward:\n  shield_cost: 0.5\n", "u.yaml");
+  ASSERT_FALSE(unshielded.ok());
+  EXPECT_NE(unshielded.status().message().find("needs env.shield: true"), std::string::npos) << unshielded.status().message();
   auto typo = parse_train_config("env:\n  shield: yes please\n", "t.yaml");
   ASSERT_FALSE(typo.ok());
   EXPECT_NE(typo.status().message().find("env.shield"), std::string::npos) << typo.status().message();

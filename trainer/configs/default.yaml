@@ -34,6 +34,7 @@ reward:                  # eq. (3) R = r^q + r^n + r^c + r^D, plus a waiting cos
   collision: -100.0      # r^c
   zone: 1.0              # w of r^D, eq. (4)
   stop_cost: 0.5         # r^w per stopped step; 0 = eq. (3) as printed, which trains a policy to stand in front of obstacles
+  shield_cost: 0.0       # r^s per step the shield changed the action (needs env.shield: true)
 
 learner:
   actor_hidden: [128, 128]

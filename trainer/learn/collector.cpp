@@ -85,8 +85,9 @@ void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, s
     // the AGV drives on along its global path after the local target.
     const bool terminal = r.outcome == sim::Outcome::collision || r.outcome == sim::Outcome::edge;
     const std::span<const float> s(states_.col(col).data(), static_cast<std::size_t>(spec_.size()));
-    replay.insert({s, a, static_cast<float>(r.reward.total()), next_state_, terminal});
-    running_[i].reward += r.reward.total();
+    const double reward = r.reward.total() - (shielded.intervened ? env_cfg_.reward.shield_cost : 0.0);  // r^s (sim/reward.hpp)
+    replay.insert({s, a, static_cast<float>(reward), next_state_, terminal});
+    running_[i].reward += reward;
     ++running_[i].steps;
     if (r.outcome != sim::Outcome::running) {
       running_[i].outcome = r.outcome;

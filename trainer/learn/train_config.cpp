@@ -42,7 +42,7 @@ std::string TrainConfig::describe() const {
     << ";batch=" << learner.batch_size << ";buffer=" << buffer_size << ";warmup=" << warmup_steps
     << ";ratio=" << inserts_per_update << ";reward=" << reward.w_tangent << "," << reward.w_normal << "," << reward.collision << ","
     << reward.w_zone << "," << reward.stop_cost << ";state=v" << state_version;
-  if (shield) o << ";shield";  // only when on, so that earlier checkpoints resume
+  if (shield) o << ";shield=" << reward.shield_cost;  // only when on, so that earlier checkpoints resume
   // The scenes and the validation only when they differ from the defaults,
   // so that checkpoints of default runs written before these keys resume.
   if (const std::string scenes = describe_scenes(scene_kinds()); scenes != describe_scenes(TrainConfig{}.scene_kinds()))
@@ -170,12 +170,15 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
       if (e.has("mixture")) c.mixture = read_mixture(e, c.scenarios, c.maps, path);
     }
     if (top.has("reward")) {
-      const config::Section r(top.child("reward"), "reward", path, {"tangent", "normal", "collision", "zone", "stop_cost"});
+      const config::Section r(top.child("reward"), "reward", path, {"tangent", "normal", "collision", "zone", "stop_cost", "shield_cost"});
       r.number("tangent", c.reward.w_tangent, 0.0, 100.0);
       r.number("normal", c.reward.w_normal, 0.0, 100.0);
       r.number("collision", c.reward.collision, -10000.0, 0.0);
       r.number("zone", c.reward.w_zone, 0.0, 100.0);
       r.number("stop_cost", c.reward.stop_cost, 0.0, 100.0);
+      r.number("shield_cost", c.reward.shield_cost, 0.0, 100.0);
+      if (c.reward.shield_cost > 0.0 && !c.shield)
+        r.fail(r.child("shield_cost"), "reward.shield_cost", "prices the shield's interventions and needs env.shield: true");
     }
     if (top.has("learner")) {
       const config::Section l(top.child("learner"), "learner", path,

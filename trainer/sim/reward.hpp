@@ -13,6 +13,10 @@
 //        for ever (every failure of the first shipped model was such a
 //        timeout). A wait now costs as much as an uncomfortable step, so it
 //        pays only while it avoids a collision.
+//   r^s  not in the paper: -shield_cost for each step the vehicle's safety
+//        shield changed the action, in training through the shield
+//        (env.shield, learn/collector.hpp): the policy learns to choose what
+//        the shield lets through instead of leaving safety to it.
 // The scaling by v dt keeps r^q and r^n comparable to r^D whatever the speed.
 namespace agv::sim {
 
@@ -22,6 +26,7 @@ struct RewardConfig {
   double collision = -100.0;
   double w_zone = 1.0;
   double stop_cost = 0.5;  // r^w per stopped step (0 = the paper's eq. (3) as printed)
+  double shield_cost = 0.0;  // r^s per step the shield intervened (with env.shield)
 };
 
 struct RewardTerms {
@@ -45,7 +50,7 @@ struct RewardBounds {
 };
 inline RewardBounds reward_bounds(const RewardConfig& w) {
   const double motion = 1.5 * (w.w_tangent + w.w_normal);
-  return {w.collision - motion - 1.5 * w.w_zone - w.stop_cost, motion + w.w_zone};
+  return {w.collision - motion - 1.5 * w.w_zone - w.stop_cost - w.shield_cost, motion + w.w_zone};
 }
 
 }  // namespace agv::sim
