@@ -269,24 +269,26 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
   EXPECT_NE(beyond.err.find("the suite has 6 scenarios (0..5)"), std::string::npos) << beyond.err;
 }
 
+// `agv ARGS FILE` is refused with `message` before anything runs, and FILE
+// (removed first) is not written.
+void expect_refused_before_writing(const std::string& args, const std::string& file, const std::string& message) {
+  std::filesystem::remove(file);
+  const CommandResult r = agv(args + " " + file);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(file));
+}
+
 TEST(AgvEval, APictureIsOfOneScenario) {
   const std::string png = std::string(AGV_TEST_TMP) + "/eval_one.png";
-  std::filesystem::remove(png);
-  const CommandResult many = agv("eval --planner tentacle-rule --suite random-static --episodes 3 --png " + png);
-  EXPECT_EQ(many.exit_code, 2);
-  EXPECT_NE(many.err.find("--png needs a single-scenario suite"), std::string::npos) << many.err;
-  EXPECT_FALSE(std::filesystem::exists(png));
+  expect_refused_before_writing("eval --planner tentacle-rule --suite random-static --episodes 3 --png", png, "--png needs a single-scenario suite");
   ASSERT_EQ(agv("eval --planner all --suite random-static --episodes 3 --pick 1 --png " + png).exit_code, 0);
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
 }
 
 TEST(AgvEval, AVideoOfOneEpisodeOfOnePlanner) {
   const std::string video = std::string(AGV_TEST_TMP) + "/eval.avi";
-  std::filesystem::remove(video);
-  const CommandResult all = agv("eval --planner all --suite paper-straight --video " + video);
-  EXPECT_EQ(all.exit_code, 2);
-  EXPECT_NE(all.err.find("--video needs one scenario"), std::string::npos) << all.err;
-  EXPECT_FALSE(std::filesystem::exists(video));
+  expect_refused_before_writing("eval --planner all --suite paper-straight --video", video, "--video needs one scenario");
   ASSERT_EQ(agv("eval --planner tentacle-rule --suite random-dynamic --episodes 4 --pick 2 --video " + video).exit_code, 0);
   std::ifstream in(video, std::ios::binary);
   std::string riff(4, '\0');
@@ -299,11 +301,8 @@ TEST(AgvEval, AVideoOfOneEpisodeOfOnePlanner) {
 // or stood, and what the scan left free.
 TEST(AgvEval, ADecisionsCsvSaysWhyEveryStepDroveOrStood) {
   const std::string csv = std::string(AGV_TEST_TMP) + "/decisions.csv";
-  std::filesystem::remove(csv);
-  const CommandResult suite = agv("eval --planner drl+shield --suite random-static --episodes 3 --decisions-csv " + csv);
-  EXPECT_EQ(suite.exit_code, 2);
-  EXPECT_NE(suite.err.find("--decisions-csv needs one scenario"), std::string::npos) << suite.err;
-  EXPECT_FALSE(std::filesystem::exists(csv));
+  expect_refused_before_writing("eval --planner drl+shield --suite random-static --episodes 3 --decisions-csv", csv,
+                                "--decisions-csv needs one scenario");
   const CommandResult r = agv("eval --planner drl+shield --scenario paper-straight --json --decisions-csv " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const int steps = static_cast<int>(nlohmann::json::parse(r.out)["mean_steps"].get<double>());

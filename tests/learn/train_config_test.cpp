@@ -7,6 +7,13 @@
 namespace agv::learn {
 namespace {
 
+// The config text is refused with an error that names `what`.
+void expect_refused(const std::string& yaml, const std::string& what) {
+  auto c = parse_train_config(yaml, "bad.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find(what), std::string::npos) << c.status().message();
+}
+
 const char* kMixture = R"(env:
   obstacles_max: 2
   crossing_probability: 0.2
@@ -38,16 +45,9 @@ TEST(TrainConfig, WithoutAMixtureEverySceneComesFromTheEnvKeys) {
 }
 
 TEST(TrainConfig, ABadMixtureEntryIsRefusedByName) {
-  auto typo = parse_train_config("env:\n  mixture:\n    - {weight: 1, other_agv: 2}\n", "typo.yaml");
-  ASSERT_FALSE(typo.ok());
-  EXPECT_NE(typo.status().message().find("env.mixture[0].other_agv': unknown key"), std::string::npos) << typo.status().message();
-  auto weight = parse_train_config("env:\n  mixture:\n    - {weight: 0}\n", "w.yaml");
-  ASSERT_FALSE(weight.ok());
-  EXPECT_NE(weight.status().message().find("env.mixture[0].weight'"), std::string::npos) << weight.status().message();
-  auto order = parse_train_config("env:\n  mixture:\n    - {obstacles_min: 3, obstacles_max: 1}\n", "o.yaml");
-  ASSERT_FALSE(order.ok());
-  EXPECT_NE(order.status().message().find("env.mixture[0].obstacles_max': is below env.mixture[0].obstacles_min"), std::string::npos)
-      << order.status().message();
+  expect_refused("env:\n  mixture:\n    - {weight: 1, other_agv: 2}\n", "env.mixture[0].other_agv': unknown key");
+  expect_refused("env:\n  mixture:\n    - {weight: 0}\n", "env.mixture[0].weight'");
+  expect_refused("env:\n  mixture:\n    - {obstacles_min: 3, obstacles_max: 1}\n", "env.mixture[0].obstacles_max': is below env.mixture[0].obstacles_min");
   EXPECT_FALSE(parse_train_config("env:\n  mixture: []\n", "e.yaml").ok());
   EXPECT_FALSE(parse_train_config("env:\n  mixture: {weight: 1}\n", "m.yaml").ok());
 }
@@ -61,9 +61,7 @@ TEST(TrainConfig, ValidationSuitesAreChosenByNameAndBelongToTheConfig) {
   EXPECT_EQ(some->validation_suites, (std::vector<std::string>{"random-static", "crossing"}));
   // A checkpoint of one refuses to resume under the other.
   EXPECT_NE(all->describe(), some->describe());
-  auto typo = parse_train_config("run:\n  validation_suites: [random-statc]\n", "t.yaml");
-  ASSERT_FALSE(typo.ok());
-  EXPECT_NE(typo.status().message().find("run.validation_suites"), std::string::npos) << typo.status().message();
+  expect_refused("run:\n  validation_suites: [random-statc]\n", "run.validation_suites");
   EXPECT_FALSE(parse_train_config("run:\n  validation_suites: []\n", "e.yaml").ok());
 }
 
@@ -96,12 +94,8 @@ TEST(TrainConfig, TrainingThroughTheShieldBelongsToTheConfig) {
   ASSERT_TRUE(priced.ok()) << priced.status().to_string();
   EXPECT_DOUBLE_EQ(priced->reward.shield_cost, 0.5);
   EXPECT_NE(priced->describe(), shielded->describe());
-  auto unshielded = parse_train_config("reward:\n  shield_cost: 0.5\n", "u.yaml");
-  ASSERT_FALSE(unshielded.ok());
-  EXPECT_NE(unshielded.status().message().find("needs env.shield: true"), std::string::npos) << unshielded.status().message();
-  auto typo = parse_train_config("env:\n  shield: yes please\n", "t.yaml");
-  ASSERT_FALSE(typo.ok());
-  EXPECT_NE(typo.status().message().find("env.shield"), std::string::npos) << typo.status().message();
+  expect_refused("reward:\n  shield_cost: 0.5\n", "needs env.shield: true");
+  expect_refused("env:\n  shield: yes please\n", "env.shield");
 }
 
 TEST(TrainConfig, EachKindIsDrawnInItsWeightsShare) {
