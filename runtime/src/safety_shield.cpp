@@ -13,7 +13,8 @@ Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double 
   Closing fastest;
   for (std::size_t k = 0; k < closing.size(); ++k) {
     const double a = builder.sector_angle(static_cast<int>(k));
-    if (std::abs(a) > cfg.ttc_half_angle || closing[k] < cfg.min_closing_speed) continue;
+    const bool ahead = std::abs(a) <= cfg.ttc_half_angle, beside = !ahead && std::abs(a) <= cfg.side_half_angle;
+    if (!(ahead && closing[k] >= cfg.min_closing_speed) && !(beside && closing[k] >= cfg.side_min_closing)) continue;
     const double gap = range[k] - cfg.body_front;
     if (gap / (closing[k] + std::max(0.0, speed * std::cos(a))) < cfg.time_to_contact && closing[k] > fastest.speed)
       fastest = {closing[k], static_cast<int>(k)};

@@ -560,8 +560,9 @@ TEST(AgvReplay, RealCarmenLogsFromSharedDataReplayWithoutErrorsOrUnsafeMoves) {
     EXPECT_EQ(sum["errors"], 0) << f;
     EXPECT_EQ(sum["unsafe"], 0) << f;
     // Freiburg's corridors have returns closing in fast scan after scan
-    // (people, doors), for which the shield holds its stops: 49 % of its
-    // scans drive (70 % before the hold), Intel's 98 %.
+    // (people, doors), for which the shield holds its stops, ahead and at
+    // the flanks: 40 % of its scans drive (49 % before the flank watch, 70 %
+    // before the hold), Intel's 97 %.
     EXPECT_GT(sum["reasons"].value("driving", 0), 2 * sum["scans"].get<int>() / 5) << f << ": it drives through much of the corridors";
   }
 }

@@ -351,6 +351,34 @@ TEST(Planner, TheShieldStopsForSomethingClosingInNotForSomethingStanding) {
   EXPECT_GT(standing.speed, 0.0);
 }
 
+// Beside the heading only what closes faster than an AGV drives stops it: a
+// person walking at the AGV's flank from behind a wall, not something as slow
+// as an AGV; with side_half_angle at ttc_half_angle the flank is not watched.
+TEST(Planner, TheShieldStopsForAPersonAtItsFlankNotForSomethingAsSlowAsAnAgv) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  auto run = [&](const PlannerConfig& c, double walking_speed) {
+    auto planner = std::move(Planner::create(compile(constant_actor(c, straight_ahead(c))), c)).value();
+    Decision d;
+    for (int i = 0; i < 3; ++i) {
+      const Pose2 pose{1.0 + 0.05 * i, 0, 0};
+      // 0.6 m ahead of o and 1.1 m to the left (about 60 degrees), walking across the aisle at it.
+      const Circle person{{1.6 + 0.05 * i, 1.1 - walking_speed * 0.1 * i}, 0.3};
+      d = planner.decide(scan_of(c, pose, {person}), pose, path, 0.5, -1.0, 0.1 * i);
+    }
+    return d;
+  };
+  const Decision person = run(cfg, 1.1);
+  EXPECT_TRUE(person.shield_intervened);
+  EXPECT_EQ(person.speed, 0.0) << "a person walking at its flank at 1.1 m/s";
+  const Decision slow = run(cfg, 0.5);
+  EXPECT_FALSE(slow.shield_intervened) << "closing at about 0.5 m/s, as an AGV drives";
+  EXPECT_GT(slow.speed, 0.0);
+  PlannerConfig ahead_only = cfg;
+  ahead_only.shield.side_half_angle = ahead_only.shield.ttc_half_angle;
+  EXPECT_GT(run(ahead_only, 1.1).speed, 0.0) << "the flank unwatched";
+}
+
 // Every decision says why it drives or stops; at the end of its path the AGV
 // stops (it used to drive on), and far from its path too.
 TEST(Planner, DecisionsSayWhyTheyDriveOrStop) {
