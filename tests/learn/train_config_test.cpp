@@ -96,6 +96,16 @@ TEST(TrainConfig, TrainingThroughTheShieldBelongsToTheConfig) {
   EXPECT_NE(priced->describe(), shielded->describe());
   expect_refused("reward:\n  shield_cost: 0.5\n", "needs env.shield: true");
   expect_refused("env:\n  shield: yes please\n", "env.shield");
+  // env.shield_share: a share of the episodes through the shield is another run again.
+  auto half = parse_train_config("seed: 3\nenv:\n  shield: true\n  shield_share: 0.5\n", "h.yaml");
+  auto all = parse_train_config("seed: 3\nenv:\n  shield: true\n  shield_share: 1\n", "a.yaml");
+  ASSERT_TRUE(half.ok() && all.ok()) << half.status().to_string();
+  EXPECT_DOUBLE_EQ(half->shielded_share(), 0.5);
+  EXPECT_DOUBLE_EQ(plain->shielded_share(), 0.0);
+  EXPECT_EQ(all->describe(), shielded->describe());  // every episode shielded is env.shield alone
+  EXPECT_NE(half->describe(), shielded->describe());
+  expect_refused("env:\n  shield_share: 0.5\n", "needs env.shield: true");
+  expect_refused("env:\n  shield: true\n  shield_share: 1.5\n", "env.shield_share");
 }
 
 TEST(TrainConfig, EachKindIsDrawnInItsWeightsShare) {

@@ -85,7 +85,7 @@ int run_worker(const WorkerArgs& a) {
   auto out = net::ExperiencePublisher::create(a.domain, id, pc.spec.size(), pc.action.size(), a.batch, signer);
   if (!out.ok()) return fail(out.status());
 
-  learn::Collector collector(cfg->envs_per_worker, cfg->scene_kinds(), env, pc.action, a.seed, cfg->shield);
+  learn::Collector collector(cfg->envs_per_worker, cfg->scene_kinds(), env, pc.action, a.seed, cfg->shielded_share());
   std::shared_ptr<const CompiledModel> acting_model;
   std::unique_ptr<Session> session;
   std::vector<float> in(pc.spec.size()), act(pc.action.size());

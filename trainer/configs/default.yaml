@@ -9,6 +9,8 @@ env:
   envs_per_worker: 8     # environments each worker thread steps in lockstep
   shield: false          # train through the vehicle's safety shield: the ego's action passes it before the simulator
                          # (the replay keeps the policy's own action), and validation drives as drl+shield
+  shield_share: 1.0      # with shield: the share of episodes driven through it; the rest drive without it, where a
+                         # contact ends the episode, so that the policy also learns to keep clear by itself
   # Random training scenarios (Table 2: 10 m x 2 m aisle, 0.5 m obstacles, 5 m local target)
   obstacles_min: 1
   obstacles_max: 3

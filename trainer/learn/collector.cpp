@@ -6,11 +6,12 @@
 namespace agv::learn {
 
 Collector::Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfig& env_cfg,
-                     const ActionDecodeConfig& action, std::uint64_t seed, bool shield)
+                     const ActionDecodeConfig& action, std::uint64_t seed, double shield_share)
     : kinds_(std::move(kinds)), env_cfg_(env_cfg), action_(action), spec_(sim::state_spec_for(env_cfg)),
       builders_(static_cast<std::size_t>(envs), StateBuilder(spec_)), rng_(seed),
-      current_(std::make_shared<CurrentActor>(CurrentActor{nullptr, &rng_})) {
-  shield_.enabled = shield;
+      current_(std::make_shared<CurrentActor>(CurrentActor{nullptr, &rng_})),
+      shield_share_(shield_share) {
+  unshielded_.enabled = false;
   ranges_.resize(spec_.laser.beams);
   next_state_.resize(spec_.size());
   states_.resize(spec_.size(), envs);
@@ -18,6 +19,7 @@ Collector::Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfi
   running_.resize(envs);
   for (int i = 0; i < envs; ++i) {
     envs_.push_back(draw_environment());
+    shielded_.push_back(draw_shielded());
     observe(static_cast<std::size_t>(i), {states_.col(i).data(), static_cast<std::size_t>(spec_.size())});
   }
 }
@@ -50,8 +52,15 @@ sim::Environment Collector::draw_environment() {
   }
 }
 
+// No draw at 0 or 1: runs with the shield always on or off repeat as before.
+bool Collector::draw_shielded() {
+  if (shield_share_ <= 0.0 || shield_share_ >= 1.0) return shield_share_ >= 1.0;
+  return rng_.uniform() < shield_share_;
+}
+
 void Collector::reset(std::size_t i) {
   envs_[i] = draw_environment();
+  shielded_[i] = draw_shielded();
   builders_[i].reset_history();
   running_[i] = {};
   observe(i, {states_.col(static_cast<Eigen::Index>(i)).data(), static_cast<std::size_t>(spec_.size())});
@@ -78,7 +87,7 @@ void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, s
     const std::span<const float> a(actions_.col(col).data(), static_cast<std::size_t>(action_.size()));
     const Action act = decode_action(a, action_);
     // builders_[i] holds the scan of states_ column i (observe ran on it last).
-    const ShieldResult shielded = apply_shield(shield_, builders_[i], act);
+    const ShieldResult shielded = apply_shield(shielded_[i] ? shield_ : unshielded_, builders_[i], act);
     const sim::StepResult r = envs_[i].step(shielded.curvature, shielded.speed);
     observe(i, next_state_);
     // Only contact ends the return: success and timeout bootstrap, because

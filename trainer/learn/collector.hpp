@@ -10,7 +10,9 @@
 // then part of the environment whose returns the critic learns, so the policy
 // is trained for the way it is driven (shielded RL, Alshiekh et al. 2018, the
 // shield "post-posed"). Recovery and backing up stay out: they act after
-// seconds of standing, which the waiting cost already prices.
+// seconds of standing, which the waiting cost already prices. With a share
+// below 1 (env.shield_share) each episode is drawn shielded or not: a policy
+// trained only through the shield leans on it and is unsafe without it.
 #include <functional>
 #include <vector>
 
@@ -34,9 +36,10 @@ struct EpisodeResult {
 
 class Collector {
  public:
-  // Each episode's scene is drawn from `kinds` by weight.
+  // Each episode's scene is drawn from `kinds` by weight, and driven through
+  // the shield with probability `shield_share` (0: never, 1: always).
   Collector(int envs, std::vector<SceneKind> kinds, const sim::EnvConfig& env_cfg,
-            const ActionDecodeConfig& action, std::uint64_t seed, bool shield = false);
+            const ActionDecodeConfig& action, std::uint64_t seed, double shield_share = 0.0);
   Collector(const Collector&) = delete;  // its self-play AGVs hold its rng
   Collector& operator=(const Collector&) = delete;
 
@@ -51,19 +54,22 @@ class Collector {
   const SceneKind& draw_kind();
   static Result<sim::Scenario> draw_scenario(const SceneKind& kind, std::uint64_t seed);
   sim::Environment draw_environment();
+  bool draw_shielded();
   void reset(std::size_t i);
   void observe(std::size_t i, std::span<float> out);
 
   std::vector<SceneKind> kinds_;
   sim::EnvConfig env_cfg_;
   ActionDecodeConfig action_;
-  ShieldConfig shield_;  // the vehicle's defaults; enabled = env.shield
+  ShieldConfig shield_, unshielded_;  // the vehicle's defaults, on and off
   StateSpec spec_;
   std::vector<StateBuilder> builders_;  // one per environment: S_motion is each one's own history
   sim::Rng rng_;
   std::shared_ptr<CurrentActor> current_;  // what self-play AGVs act with this step
+  double shield_share_;
   std::vector<sim::Environment> envs_;
   std::vector<EpisodeResult> running_;
+  std::vector<char> shielded_;  // per environment: this episode drives through the shield
   Matrix states_, actions_;   // S x E, A x E
   std::vector<float> ranges_, next_state_;
 };

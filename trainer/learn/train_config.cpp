@@ -43,6 +43,7 @@ std::string TrainConfig::describe() const {
     << ";ratio=" << inserts_per_update << ";reward=" << reward.w_tangent << "," << reward.w_normal << "," << reward.collision << ","
     << reward.w_zone << "," << reward.stop_cost << ";state=v" << state_version;
   if (shield) o << ";shield=" << reward.shield_cost;  // only when on, so that earlier checkpoints resume
+  if (shield && shield_share < 1.0) o << ",share=" << shield_share;
   // The scenes and the validation only when they differ from the defaults,
   // so that checkpoints of default runs written before these keys resume.
   if (const std::string scenes = describe_scenes(scene_kinds()); scenes != describe_scenes(TrainConfig{}.scene_kinds()))
@@ -160,11 +161,14 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
     c.learner.td3 = algo == "td3";
     if (top.has("env")) {
       std::vector<const char*> keys = kSceneKeys;
-      keys.insert(keys.end(), {"envs_per_worker", "state_version", "shield", "mixture"});
+      keys.insert(keys.end(), {"envs_per_worker", "state_version", "shield", "shield_share", "mixture"});
       const config::Section e(top.child("env"), "env", path, keys);
       e.integer("envs_per_worker", c.envs_per_worker, 1, 1024);
       e.integer("state_version", c.state_version, 1, agv::StateSpec::kLatestVersion);
       e.boolean("shield", c.shield);
+      e.number("shield_share", c.shield_share, 0.0, 1.0);
+      if (c.shield_share < 1.0 && !c.shield)
+        e.fail(e.child("shield_share"), "env.shield_share", "is the share of episodes driven through the shield and needs env.shield: true");
       read_scene_keys(e, c.scenarios);
       c.maps = read_maps(e, path, {});
       if (e.has("mixture")) c.mixture = read_mixture(e, c.scenarios, c.maps, path);

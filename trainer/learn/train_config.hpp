@@ -44,6 +44,10 @@ struct TrainConfig {
   // env.shield: the ego's actions pass the vehicle's safety shield before the
   // simulator (learn/collector.hpp) and validation drives as drl+shield.
   bool shield = false;
+  // env.shield_share (with env.shield): the share of episodes driven through
+  // the shield; the rest drive without it, where a contact ends the episode,
+  // so that the policy still learns to keep clear by itself.
+  double shield_share = 1.0;
   LearnerConfig learner;
   std::size_t buffer_size = 1000000;
   long warmup_steps = 5000;
@@ -58,6 +62,7 @@ struct TrainConfig {
   long sync_every = 500;
   std::string source;  // the file it came from, for the model card
 
+  double shielded_share() const { return shield ? shield_share : 0.0; }  // of the collectors' episodes
   std::string describe() const;  // canonical text: checkpoints refuse another config
   sim::EnvConfig env() const;
   std::vector<SceneKind> scene_kinds() const;  // the mixture, or `scenarios` alone    // the simulator as this config trains in it (reward, state version); local and remote workers alike

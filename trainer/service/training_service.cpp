@@ -70,7 +70,7 @@ class Run {
     if (ec) return Status{StatusCode::io_error, "cannot create '" + opts_.out_dir + "': " + ec.message()};
     if (workers() == 0 && opts_.remote_domain < 0) return Status{StatusCode::invalid_argument, "no local and no remote workers"};
     for (std::size_t w = 0; w < workers(); ++w)
-      collectors_.emplace_back(cfg_.envs_per_worker, cfg_.scene_kinds(), env_cfg_, action_, worker_seed(cfg_.seed, static_cast<int>(w)), cfg_.shield);
+      collectors_.emplace_back(cfg_.envs_per_worker, cfg_.scene_kinds(), env_cfg_, action_, worker_seed(cfg_.seed, static_cast<int>(w)), cfg_.shielded_share());
     if (opts_.remote_domain >= 0) {
       net::ExperienceLimits limits;
       limits.layout = {spec_.size(), action_.size()};
