@@ -88,13 +88,14 @@ void Collector::step(const Actor* actor, double sigma, TransitionSink& replay, s
     const Action act = decode_action(a, action_);
     // builders_[i] holds the scan of states_ column i (observe ran on it last).
     const ShieldResult shielded = apply_shield(shielded_[i] ? shield_ : unshielded_, builders_[i], act);
-    const sim::StepResult r = envs_[i].step(shielded.curvature, shielded.speed);
+    sim::StepResult r = envs_[i].step(shielded.curvature, shielded.speed);
+    if (shielded.intervened) r.reward.shield = -env_cfg_.reward.shield_cost;
     observe(i, next_state_);
     // Only contact ends the return: success and timeout bootstrap, because
     // the AGV drives on along its global path after the local target.
     const bool terminal = r.outcome == sim::Outcome::collision || r.outcome == sim::Outcome::edge;
     const std::span<const float> s(states_.col(col).data(), static_cast<std::size_t>(spec_.size()));
-    const double reward = r.reward.total() - (shielded.intervened ? env_cfg_.reward.shield_cost : 0.0);  // r^s (sim/reward.hpp)
+    const double reward = r.reward.total();
     replay.insert({s, a, static_cast<float>(reward), next_state_, terminal});
     running_[i].reward += reward;
     ++running_[i].steps;

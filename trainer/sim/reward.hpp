@@ -35,9 +35,10 @@ struct RewardTerms {
   double collision = 0.0;  // r^c
   double zone = 0.0;       // r^D
   double wait = 0.0;       // r^w
-  double total() const { return tangent + normal + collision + zone + wait; }
+  double shield = 0.0;     // r^s: set by the collector, which drives through the shield (the simulator has none)
+  double total() const { return tangent + normal + collision + zone + wait + shield; }
   RewardTerms& operator+=(const RewardTerms& o) {
-    tangent += o.tangent, normal += o.normal, collision += o.collision, zone += o.zone, wait += o.wait;
+    tangent += o.tangent, normal += o.normal, collision += o.collision, zone += o.zone, wait += o.wait, shield += o.shield;
     return *this;
   }
 };
