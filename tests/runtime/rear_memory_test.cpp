@@ -29,7 +29,8 @@ TEST(RearMemory, TheAgvMayBackOverTheGroundItCameOver) {
   EXPECT_TRUE(m.came_along(here, {-0.3, 0.0}, {-1.5, 0.0}, kBody, t)) << "1.5 m of its 2 m trail";
   EXPECT_FALSE(m.came_along(here, {-0.3, 0.0}, {-2.6, 0.0}, kBody, t)) << "beyond where it started (its body reached -0.3)";
   EXPECT_FALSE(m.came_along(here, {-0.3, 0.6}, {-1.5, 0.6}, kBody, t)) << "beside its trail";
-  EXPECT_FALSE(m.came_along(here, {-0.3, 0.0}, {-1.5, 0.0}, kBody, t + 9.0)) << "forgotten after keep_for";
+  EXPECT_TRUE(m.came_along(here, {-0.3, 0.0}, {-1.5, 0.0}, kBody, t + 20.0)) << "after waiting 20 s at a shut gap it still knows the way back";
+  EXPECT_FALSE(m.came_along(here, {-0.3, 0.0}, {-1.5, 0.0}, kBody, t + 31.0)) << "forgotten after keep_for";
   // Facing the other way, "behind" is where it has not been.
   EXPECT_FALSE(m.came_along({2.0, 0.0, M_PI}, {-0.3, 0.0}, {-1.0, 0.0}, kBody, t));
 }
@@ -43,7 +44,7 @@ TEST(RearMemory, ReturnsAreRememberedInTheWorldFrame) {
   const Pose2 here{1.5, 0.0, 0.0};
   EXPECT_TRUE(m.return_in(here, {-0.7, -0.3, -0.1, 0.1}, t)) << "the post is now 0.5 m behind";
   EXPECT_FALSE(m.return_in(here, {-0.4, -0.1, -0.1, 0.1}, t));
-  EXPECT_FALSE(m.return_in(here, {-0.7, -0.3, -0.1, 0.1}, t + 9.0)) << "forgotten after keep_for";
+  EXPECT_FALSE(m.return_in(here, {-0.7, -0.3, -0.1, 0.1}, t + 31.0)) << "forgotten after keep_for";
   // Returns beyond `reach` are not kept.
   RearMemory near(RearMemoryConfig{.reach = 0.5}, 2);
   near.record({0.0, 0.0, 0.0}, xs, ys, 0.0);

@@ -18,7 +18,11 @@
 namespace agv {
 
 struct RearMemoryConfig {
-  double keep_for = 8.0;     // [s] how long the trail and returns are remembered
+  // [s] how long the trail and returns are remembered. Long enough for an
+  // AGV that crept up to a blocked gap and waited there (recovery tries every
+  // 2 s) still to know the way it came: at 8 s most of multi-agv's shut-in
+  // AGVs had forgotten it and could not back out (README).
+  double keep_for = 30.0;
   double period = 0.5;       // [s] between remembered scans
   double reach = 2.5;        // [m] returns farther than this from o are not remembered
   double trail_step = 0.05;  // [m] the trail keeps a pose each time the AGV has moved this far
