@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "eval/agent_drivers.hpp"
+#include "files/data_dir.hpp"
 #include "policies/apf_policy.hpp"
 #include "policies/scripted_policies.hpp"
 #include "sim/random_scenario.hpp"
@@ -182,15 +183,33 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
   return Status{StatusCode::invalid_argument, "unknown planner '" + name + "' (drl, drl+shield, tentacle-rule, apf, all)"};
 }
 
+namespace {
+
+// The shipped actor, loaded once for a whole suite, when one of its drl AGVs
+// names no model of its own; null when none does, or when it does not load
+// (attach_agent_drivers then says why, naming the AGV).
+std::shared_ptr<const CompiledModel> shipped_model_if_used(const std::vector<sim::Scenario>& scenarios) {
+  for (const sim::Scenario& sc : scenarios)
+    for (const sim::AgvSpec& a : sc.agvs)
+      if (a.planner == "drl" && a.model.empty()) {
+        auto loaded = CompiledModel::load_file(files::data_path("models/agv_actor.onnx"));
+        return loaded.ok() ? *loaded : nullptr;
+      }
+  return nullptr;
+}
+
+}  // namespace
+
 Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios, const sim::EnvConfig& env_cfg,
                              std::vector<EpisodeRecord>* records, const EpisodeOptions& opts) {
   const StateSpec spec = sim::state_spec_for(env_cfg);
   std::vector<EpisodeMetrics> episodes;
   std::vector<double> decisions;
+  const std::shared_ptr<const CompiledModel> shipped = shipped_model_if_used(scenarios);
   for (const sim::Scenario& sc : scenarios) {
     auto env = sim::Environment::create(sc, env_cfg);
     if (!env.ok()) return Status{env.status().code(), sc.name + ": " + env.status().message()};
-    AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, sc, nullptr, &make_policy));
+    AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, sc, shipped, &make_policy));
     auto policy = make_policy();
     if (!policy.ok()) return policy.status();
     const sim::Environment initial = *env;
