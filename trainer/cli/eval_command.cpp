@@ -186,11 +186,12 @@ int run_eval(const EvalArgs& a) {
   std::vector<viz::TrajectoryLayer> layers;
   std::vector<eval::FanSnapshot> fans;
   std::vector<eval::SceneFrame> frames;
+  const sim::EnvConfig env_cfg;  // every suite is judged in the default simulator
   for (std::size_t i = 0; i < planners.size(); ++i) {
     auto factory = eval::planner_factory(planners[i], model);
     if (!factory.ok()) return fail(factory.status());
     std::vector<eval::EpisodeRecord> records;
-    auto summary = eval::evaluate(*factory, scenarios, {}, single ? &records : nullptr,
+    auto summary = eval::evaluate(*factory, scenarios, env_cfg, single ? &records : nullptr,
                                   {.fan_every = single ? 30 : 0, .record_frames = single && (!a.video.empty() || !a.png.empty()),
                                    .record_free_views = !a.decisions_csv.empty()});
     if (!summary.ok()) return fail(summary.status());
@@ -199,7 +200,7 @@ int run_eval(const EvalArgs& a) {
       if (Status s = viz::write_video(a.video, *scene, records[0], {60.0, title}); !s.ok()) return fail(s);
     }
     if (!a.decisions_csv.empty())
-      if (Status s = files::write_file_atomic(a.decisions_csv, decisions_csv(planners[i], records[0], sim::EnvConfig{}.dt)); !s.ok()) return fail(s);
+      if (Status s = files::write_file_atomic(a.decisions_csv, decisions_csv(planners[i], records[0], env_cfg.dt)); !s.ok()) return fail(s);
     per_planner.emplace_back(planners[i], summary->per_episode);
     nlohmann::json j = summary_json(*summary);
     if (single) {
