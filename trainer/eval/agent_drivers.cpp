@@ -5,6 +5,21 @@
 #include "policies/policy_driver.hpp"
 
 namespace agv::eval {
+namespace {
+
+ModelResult load_shipped_model() { return CompiledModel::load_file(files::data_path("models/agv_actor.onnx")); }
+
+}  // namespace
+
+std::shared_ptr<const CompiledModel> shipped_model_if_used(const std::vector<sim::Scenario>& scenarios) {
+  for (const sim::Scenario& sc : scenarios)
+    for (const sim::AgvSpec& a : sc.agvs)
+      if (a.planner == "drl" && a.model.empty()) {
+        auto loaded = load_shipped_model();
+        return loaded.ok() ? *loaded : nullptr;
+      }
+  return nullptr;
+}
 
 Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario, const std::shared_ptr<const CompiledModel>& shipped,
                             const PolicyFactory* self) {
@@ -17,7 +32,7 @@ Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario
     }
     std::shared_ptr<const CompiledModel> model = shipped;  // drl
     if (!a.model.empty() || !model) {
-      auto loaded = CompiledModel::load_file(a.model.empty() ? files::data_path("models/agv_actor.onnx") : a.model);
+      auto loaded = a.model.empty() ? load_shipped_model() : CompiledModel::load_file(a.model);
       if (!loaded.ok()) return Status{loaded.status().code(), who + ".model: " + loaded.status().message()};
       model = *loaded;
     }

@@ -4,6 +4,7 @@
 // and state builder, fed by its own laser. Blind ones stay as they are.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <functional>
 
@@ -21,5 +22,10 @@ using PolicyFactory = std::function<Result<std::unique_ptr<policies::Policy>>()>
 // planner is "self" (refused when null).
 Status attach_agent_drivers(sim::Environment& env, const sim::Scenario& scenario,
                             const std::shared_ptr<const CompiledModel>& shipped_model = nullptr, const PolicyFactory* self = nullptr);
+
+// The shipped actor, loaded once for a whole suite, when one of its drl AGVs
+// names no model of its own; null when none does, or when it does not load
+// (attach_agent_drivers then says why, naming the AGV).
+std::shared_ptr<const CompiledModel> shipped_model_if_used(const std::vector<sim::Scenario>& scenarios);
 
 }  // namespace agv::eval

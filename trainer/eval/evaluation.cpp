@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "eval/agent_drivers.hpp"
-#include "files/data_dir.hpp"
 #include "policies/apf_policy.hpp"
 #include "policies/scripted_policies.hpp"
 #include "sim/random_scenario.hpp"
@@ -182,23 +181,6 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
   }
   return Status{StatusCode::invalid_argument, "unknown planner '" + name + "' (drl, drl+shield, tentacle-rule, apf, all)"};
 }
-
-namespace {
-
-// The shipped actor, loaded once for a whole suite, when one of its drl AGVs
-// names no model of its own; null when none does, or when it does not load
-// (attach_agent_drivers then says why, naming the AGV).
-std::shared_ptr<const CompiledModel> shipped_model_if_used(const std::vector<sim::Scenario>& scenarios) {
-  for (const sim::Scenario& sc : scenarios)
-    for (const sim::AgvSpec& a : sc.agvs)
-      if (a.planner == "drl" && a.model.empty()) {
-        auto loaded = CompiledModel::load_file(files::data_path("models/agv_actor.onnx"));
-        return loaded.ok() ? *loaded : nullptr;
-      }
-  return nullptr;
-}
-
-}  // namespace
 
 Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios, const sim::EnvConfig& env_cfg,
                              std::vector<EpisodeRecord>* records, const EpisodeOptions& opts) {
