@@ -86,8 +86,9 @@ Result<sim::Scenario> decide_scene(Route route) {
   return sc;
 }
 
-// decide() 1.5 m into the scene, with the shipped model when it is there and
-// a random actor of the default shape otherwise.
+// decide() 1.5 m into the scene (a stamped scan sequence, below), with the
+// shipped model when it is there and a random actor of the default shape
+// otherwise.
 void BM_Decide(benchmark::State& state, Route route) {
   const PlannerConfig cfg;
   std::shared_ptr<const CompiledModel> model;
@@ -118,14 +119,31 @@ void BM_Decide(benchmark::State& state, Route route) {
     state.SkipWithError(env.status().to_string().c_str());
     return;
   }
-  std::vector<float> scan(cfg.spec.laser.beams);
-  for (int i = 0; i < 31; ++i) env->step(0.0, 0.5);  // 1.5 m in: the first obstacle is in view
-  env->scan(scan);
+  // As a vehicle calls it: one scan after another at the scan rate, stamped,
+  // so that S_motion and the shield's closing speeds are worked out each call
+  // (with one stamp for every call they would be skipped). 20 scans of the
+  // AGV driving on its own decisions from 1.5 m in (the first obstacle in
+  // view), replayed in a loop; the jump back at the loop's end reads as a pose
+  // jump, as it should.
+  for (int i = 0; i < 31; ++i) env->step(0.0, 0.5);
   planner->prepare(env->path());
+  constexpr int kFrames = 20;
+  const double dt = env->config().dt;
+  std::vector<std::vector<float>> scans(kFrames, std::vector<float>(cfg.spec.laser.beams));
+  std::vector<Pose2> poses(kFrames);
+  std::vector<double> speeds(kFrames);
+  for (int f = 0; f < kFrames; ++f) {
+    env->scan(scans[f]);
+    poses[f] = env->pose();
+    speeds[f] = env->speed();
+    const Decision drive = planner->decide(scans[f], poses[f], env->path(), speeds[f], env->goal_s(), f * dt);
+    env->step(drive.curvature, drive.speed);
+  }
   Decision d;
   double calls = 0, driving = 0;
   measure_latency(state, [&] {
-    d = planner->decide(scan, env->pose(), env->path(), 0.5, env->goal_s());
+    const int f = static_cast<int>(calls) % kFrames;
+    d = planner->decide(scans[f], poses[f], env->path(), speeds[f], env->goal_s(), (kFrames + calls) * dt);
     calls += 1, driving += d.reason == DecisionReason::driving;
     benchmark::DoNotOptimize(d.curvature);
   });
