@@ -33,6 +33,9 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   predicted_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   previous_xs_.assign(static_cast<std::size_t>(n), std::numeric_limits<float>::quiet_NaN());
   previous_ys_.assign(static_cast<std::size_t>(n), std::numeric_limits<float>::quiet_NaN());
+  moved_beam_.resize(n);
+  moved_dist2_.resize(n);
+  sector_of_beam_.resize(n);
   for (int k = 0; k < spec_.tentacles.n; ++k) curvatures_.push_back(spec_.tentacles.curvature(k));
   const int sectors = spec_.sectors;
   sector_beams_.assign(static_cast<std::size_t>(sectors), 0);
@@ -40,7 +43,8 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
     const double a = spec_.laser.mount_yaw + spec_.laser.angle(i);
     beam_cos_[i] = static_cast<float>(std::cos(a));
     beam_sin_[i] = static_cast<float>(std::sin(a));
-    ++sector_beams_[static_cast<long>(i) * sectors / n];
+    sector_of_beam_[i] = static_cast<int>(static_cast<long>(i) * sectors / n);
+    ++sector_beams_[sector_of_beam_[i]];
   }
   // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.
   sector_angle_.resize(static_cast<std::size_t>(sectors));
@@ -142,20 +146,34 @@ void StateBuilder::update_closing(const Observation& obs, double dt) {
   const float c = static_cast<float>(std::cos(turn)), s = static_cast<float>(std::sin(turn));
   const float tx = static_cast<float>(shift.x - laser.mount.x), ty = static_cast<float>(shift.y - laser.mount.y);
   const float per_beam = n > 1 ? static_cast<float>((n - 1) / (laser.angle_max - laser.angle_min)) : 0.0f;  // beams per rad
+  // Each previous return seen from the scanner now, in a branch-free pass the
+  // compiler vectorizes: its squared distance, and the beam it now lies on as
+  // a beam offset from beam i (tan of a small angle: a step moves a return a
+  // few beams at most); -1 where it has none (no return, behind, out of view).
+  const float* px = previous_xs_.data();
+  const float* py = previous_ys_.data();
+  int* beam = moved_beam_.data();
+  float* dist2 = moved_dist2_.data();
+  const float* bc = beam_cos_.data();
+  const float* bs = beam_sin_.data();
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    const float ux = tx + c * px[i] - s * py[i], uy = ty + s * px[i] + c * py[i];  // NaN: no return
+    const float along = ux * bc[i] + uy * bs[i], across = bc[i] * uy - bs[i] * ux;
+    const bool ahead = along > 0.0f;
+    const float offset = ahead ? std::clamp(across / along * per_beam, -float(n), float(n)) : 0.0f;
+    const int j = i + static_cast<int>(std::round(offset));
+    beam[i] = ahead & (j >= 0) & (j < n) ? j : -1;
+    dist2[i] = ux * ux + uy * uy;
+  }
+  // The nearest per sector (compared squared: the root is monotone).
   std::fill(predicted_.begin(), predicted_.end(), std::numeric_limits<float>::infinity());
   for (int i = 0; i < n; ++i) {
-    const float px = previous_xs_[i], py = previous_ys_[i];
-    if (px != px) continue;  // no return
-    // From the scanner now; its bearing against beam i's as a beam offset
-    // (tan of a small angle: a step moves a return a few beams at most).
-    const float ux = tx + c * px - s * py, uy = ty + s * px + c * py;
-    const float along = ux * beam_cos_[i] + uy * beam_sin_[i], across = beam_cos_[i] * uy - beam_sin_[i] * ux;
-    if (!(along > 0.0f)) continue;
-    const int j = i + static_cast<int>(std::lround(across / along * per_beam));
-    if (j < 0 || j >= n) continue;  // out of view now
-    float& p = predicted_[static_cast<long>(j) * sectors / n];
-    p = std::min(p, std::sqrt(ux * ux + uy * uy));
+    if (beam[i] < 0) continue;
+    float& p = predicted_[sector_of_beam_[beam[i]]];
+    p = std::min(p, dist2[i]);
   }
+  for (float& p : predicted_) p = std::sqrt(p);
   const float far = static_cast<float>(0.999 * laser.range_max), inv_dt = static_cast<float>(1.0 / dt);
   for (int k = 0; k < sectors; ++k)
     if (laser_min_[k] < far && predicted_[k] < far) closing_[k] = std::max(0.0f, (predicted_[k] - laser_min_[k]) * inv_dt);

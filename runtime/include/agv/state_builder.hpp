@@ -74,6 +74,7 @@ class StateBuilder {
   std::vector<double> curvatures_;          // of the reference tentacles (eq. 2), computed once
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
+  std::vector<int> sector_of_beam_;         // that sector, per beam
   std::vector<double> sector_angle_;        // each sector's centre beam direction
   std::vector<float> xs_, ys_;
   std::vector<Segment> near_edges_;         // body frame, within a zone's reach
@@ -86,6 +87,8 @@ class StateBuilder {
   std::vector<float> previous_, range_, closing_;
   std::vector<float> laser_min_, predicted_;          // [m] per sector: this scan's laser minima, the previous scan's moved here
   std::vector<float> previous_xs_, previous_ys_;      // the previous scan's returns, its body frame
+  std::vector<int> moved_beam_;                       // per previous return: the beam it lies on now, -1: none
+  std::vector<float> moved_dist2_;                    // and its squared distance from the scanner now
   Pose2 previous_pose_;
   bool own_motion_exact_ = false;
   int blind_sectors_ = 0;
