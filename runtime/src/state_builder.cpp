@@ -163,7 +163,7 @@ void StateBuilder::update_closing(const Observation& obs, double dt) {
     const bool ahead = along > 0.0f;
     const float offset = ahead ? std::clamp(across / along * per_beam, -float(n), float(n)) : 0.0f;
     const int j = i + static_cast<int>(std::round(offset));
-    beam[i] = ahead & (j >= 0) & (j < n) ? j : -1;
+    beam[i] = (ahead & (j >= 0) & (j < n)) ? j : -1;
     dist2[i] = ux * ux + uy * uy;
   }
   // The nearest per sector (compared squared: the root is monotone).
