@@ -17,8 +17,8 @@ double micros(Clock::time_point a, Clock::time_point b) { return std::chrono::du
 // "sector 3 (-72..-48 deg)" for each sector with more than blind_share of its beams unseen.
 std::vector<std::string> unseen_sector_names(const StateSpec& spec, std::span<const int> unseen) {
   std::vector<int> count(static_cast<std::size_t>(spec.sectors), 0), total(count.size(), 0);
-  for (int i = 0; i < spec.laser.beams; ++i) ++total[static_cast<std::size_t>(static_cast<long>(i) * spec.sectors / spec.laser.beams)];
-  for (int i : unseen) ++count[static_cast<std::size_t>(static_cast<long>(i) * spec.sectors / spec.laser.beams)];
+  for (int i = 0; i < spec.laser.beams; ++i) ++total[static_cast<std::size_t>(spec.sector_of(i))];
+  for (int i : unseen) ++count[static_cast<std::size_t>(spec.sector_of(i))];
   std::vector<std::string> names;
   const double span = (spec.laser.angle_max - spec.laser.angle_min) / spec.sectors * 180.0 / M_PI;
   for (int k = 0; k < spec.sectors; ++k) {

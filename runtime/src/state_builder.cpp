@@ -43,7 +43,7 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
     const double a = spec_.laser.mount_yaw + spec_.laser.angle(i);
     beam_cos_[i] = static_cast<float>(std::cos(a));
     beam_sin_[i] = static_cast<float>(std::sin(a));
-    sector_of_beam_[i] = static_cast<int>(static_cast<long>(i) * sectors / n);
+    sector_of_beam_[i] = spec_.sector_of(i);
     ++sector_beams_[sector_of_beam_[i]];
   }
   // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.

@@ -48,6 +48,8 @@ struct StateSpec {
 
   Status validate() const;
   int size() const { return motion_offset() + (version >= 2 ? sectors : 0); }
+  // The sector that beam i of `laser` falls in: beams split into `sectors` runs of consecutive beams.
+  int sector_of(int beam) const { return static_cast<int>(static_cast<long>(beam) * sectors / laser.beams); }
   int free_length_offset() const { return sectors; }
   int ego_offset() const { return sectors + 2 * tentacles.n; }
   int motion_offset() const { return ego_offset() + 4 + 2 + 4; }
