@@ -22,7 +22,7 @@ std::optional<double> BackUp::step(const BackUpConfig& cfg, const Pose2& pose, d
   if (!cfg.enabled) return std::nullopt;  // nor is the memory kept: switched on later, it backs up once it has a trail
   memory_.record(pose, builder.points_x(), builder.points_y(), stamp);
   if (backing_) {
-    const double left = cfg.distance - norm(pose.position() - from_);
+    const double left = distance_ - norm(pose.position() - from_);
     if (left > 0.0 && rear_clear(cfg, pose, stamp, left, builder)) return cfg.speed;
     backing_ = have_stop_ranges_ = false;  // done: the planner's turn, a new stop starts afresh
     return std::nullopt;
@@ -39,10 +39,19 @@ std::optional<double> BackUp::step(const BackUpConfig& cfg, const Pose2& pose, d
     have_stop_ranges_ = true;
     stop_position_ = pose.position();
   }
-  if (!((shut && cfg.when_shut) || something_approaches(cfg, builder)) || !rear_clear(cfg, pose, stamp, cfg.distance, builder)) return std::nullopt;
+  if (!((shut && cfg.when_shut) || something_approaches(cfg, builder))) return std::nullopt;
+  distance_ = clear_distance(cfg, pose, stamp, builder);
+  if (distance_ <= 0.0) return std::nullopt;
   backing_ = true;
   from_ = pose.position();
   return cfg.speed;
+}
+
+double BackUp::clear_distance(const BackUpConfig& cfg, const Pose2& pose, double stamp, const StateBuilder& builder) const {
+  const double step = std::max(cfg.distance_step, 0.01);  // a step of 0 would never end
+  for (double d = cfg.distance; d >= cfg.min_distance - 1e-9; d -= step)
+    if (rear_clear(cfg, pose, stamp, d, builder)) return d;
+  return 0.0;
 }
 
 bool BackUp::something_approaches(const BackUpConfig& cfg, const StateBuilder& builder) const {

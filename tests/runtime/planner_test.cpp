@@ -499,8 +499,9 @@ TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
   for (std::size_t i = first; i < came.decisions.size(); ++i)
     EXPECT_EQ(came.decisions[i].reason, DecisionReason::backing_up) << "once started, it backs up its distance: " << i;
   EXPECT_FALSE(run(cfg, false, cart, 1.5).backed()) << "it never was behind where it stands";
-  // A post it passed, beside its trail and inside the swept box, out of the laser's sight now.
-  EXPECT_FALSE(run(cfg, true, cart, 1.5, {Circle{{1.5, 0.235}, 0.01}}).backed());
+  // A post it passed, beside its trail and inside even the shortest back-up's
+  // swept box, out of the laser's sight now.
+  EXPECT_FALSE(run(cfg, true, cart, 1.5, {Circle{{1.6, 0.235}, 0.01}}).backed());
   EXPECT_TRUE(run(cfg, true, cart, 1.5, {Circle{{1.5, 0.6}, 0.01}}).backed()) << "a post outside the box does not matter";
   const auto still = [](int) { return std::vector<Circle>{{{3.3, 0.0}, 0.3}}; };
   EXPECT_FALSE(run(cfg, true, still, 1.5).backed()) << "something standing is waited for";
@@ -513,6 +514,43 @@ TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
   PlannerConfig wait = cfg;
   wait.back_up.when_shut = false;
   EXPECT_FALSE(run(wait, true, wall, 3.0).backed()) << "without when_shut a dead end is waited in";
+}
+
+// Where the whole back_up.distance is not clear behind (a post it passed
+// stands in the far end of the swept box), it backs up as far as is clear,
+// down to min_distance: a little room lets the tentacles turn out.
+TEST(Planner, BacksUpAsFarAsIsClear) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  std::vector<float> stop = straight_ahead(cfg);
+  stop.back() = 1.0f;
+  const std::vector<Circle> wall{{{2.55, -0.6}, 0.3}, {{2.55, 0.0}, 0.3}, {{2.55, 0.6}, 0.3}};
+  // Came from x = 0.5 to 2 past `behind`, shut in there by the wall: how far
+  // its first back-up takes it, driving the commanded speed.
+  auto backed = [&](const PlannerConfig& c, const std::vector<Circle>& behind) {
+    auto planner = std::move(Planner::create(compile(constant_actor(c, stop)), c)).value();
+    std::vector<Circle> seen = behind;
+    seen.insert(seen.end(), wall.begin(), wall.end());
+    double t = 100.0;
+    for (double x = 0.5; x < 2.0 - 1e-9; x += 0.05, t += 0.1) planner.decide(scan_of(c, {x, 0, 0}, seen), {x, 0, 0}, path, 0.0, -1.0, t);
+    Pose2 pose{2, 0, 0};
+    double speed = 0.0, from = -1.0;
+    for (int i = 0; i < 80; ++i, t += 0.1) {
+      const Decision d = planner.decide(scan_of(c, pose, seen), pose, path, speed, -1.0, t);
+      if (d.reason != DecisionReason::backing_up && from >= 0.0) break;
+      if (d.reason == DecisionReason::backing_up && from < 0.0) from = pose.x;
+      speed = d.speed;
+      pose.x += 0.1 * speed;
+    }
+    return from < 0.0 ? 0.0 : from - pose.x;
+  };
+  EXPECT_NEAR(backed(cfg, {}), cfg.back_up.distance, 0.021);
+  // The 0.5 m box reaches back to x = 1.1, the 0.4 m one to 1.2.
+  const std::vector<Circle> post{Circle{{1.15, 0.235}, 0.01}};
+  EXPECT_NEAR(backed(cfg, post), cfg.back_up.distance - cfg.back_up.distance_step, 0.021);
+  PlannerConfig whole = cfg;
+  whole.back_up.min_distance = whole.back_up.distance;
+  EXPECT_EQ(backed(whole, post), 0.0) << "no shorter back-up than min_distance";
 }
 
 // A stop for something closing in fast holds for shield.closing_hold: a

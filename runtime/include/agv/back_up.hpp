@@ -28,7 +28,9 @@ namespace agv {
 struct BackUpConfig {
   bool enabled = true;
   bool when_shut = true;         // also when recovery finds every tentacle blocked
-  double distance = 0.5;         // [m] per back-up
+  double distance = 0.5;         // [m] per back-up, where that is clear
+  double min_distance = 0.1;     // [m]: no back-up shorter than this
+  double distance_step = 0.1;    // [m] shorter each try between distance and min_distance
   double speed = 0.2;            // [m/s] of reversing
   double body_rear = 0.3;        // [m] from o to the rear face (L_r / 2)
   double margin = 0.1;           // [m] beyond the swept box's end
@@ -51,6 +53,9 @@ class BackUp {
  private:
   bool rear_clear(const BackUpConfig& cfg, const Pose2& pose, double stamp, double length, const StateBuilder& builder) const;
   bool something_approaches(const BackUpConfig& cfg, const StateBuilder& builder) const;
+  // The longest back-up, of distance, distance - distance_step, ... down to
+  // min_distance, whose rear is clear; 0 when none is.
+  double clear_distance(const BackUpConfig& cfg, const Pose2& pose, double stamp, const StateBuilder& builder) const;
 
   RearMemory memory_;
   Box body_;  // the trail's footprint: D_s's width, from the rear face to the front
@@ -59,6 +64,7 @@ class BackUp {
   bool have_stop_ranges_ = false;
   bool backing_ = false;
   Vec2 from_;
+  double distance_ = 0.0;  // of the back-up under way
 };
 
 }  // namespace agv
