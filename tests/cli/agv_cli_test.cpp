@@ -229,12 +229,15 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);
-  ASSERT_EQ(header, "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m");
+  ASSERT_EQ(header, "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
+                    "agents_driven,agents_arrived");
   std::map<std::string, int> successes, rows;
   std::vector<std::vector<std::string>> lines;
   for (std::string line; std::getline(in, line);) {
     const auto f = csv_fields(line);
-    ASSERT_EQ(f.size(), 13u) << line;
+    ASSERT_EQ(f.size(), 15u) << line;
+    EXPECT_EQ(f[13], "1") << "random-dynamic has one AGV that drives itself: " << line;
+    EXPECT_LE(std::stoi(f[14]), 1) << line;
     EXPECT_EQ(f[0], "random-dynamic");
     EXPECT_EQ(f[2], std::to_string(rows[f[1]]++)) << "episodes in scenario order: " << line;
     EXPECT_TRUE(f[4] == "success" || f[4] == "collision" || f[4] == "edge" || f[4] == "timeout") << line;
@@ -277,6 +280,22 @@ void expect_refused_before_writing(const std::string& args, const std::string& f
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(file));
+}
+
+// --fleet runs the AGVs that drive themselves on after the ego's success:
+// the ego's own figures stay as they were, the fleet's share comes beside them.
+TEST(AgvEval, FleetRunsTheOthersOnAndKeepsTheEgosFigures) {
+  const CommandResult plain = agv("eval --planner drl+shield --suite multi-agv --episodes 6 --seed 1 --json");
+  const CommandResult fleet = agv("eval --planner drl+shield --suite multi-agv --episodes 6 --seed 1 --json --fleet");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(fleet.exit_code, 0) << fleet.err;
+  const auto p = nlohmann::json::parse(plain.out), f = nlohmann::json::parse(fleet.out);
+  for (const char* k : {"success_rate", "timeout_rate", "collision_rate", "mean_steps", "mean_rms_lateral_m"}) EXPECT_EQ(p[k], f[k]) << k;
+  EXPECT_EQ(p["fleet_arrival_rate"].get<double>(), -1.0) << "no fleet's run: not applicable";
+  const double share = f["fleet_arrival_rate"].get<double>();
+  EXPECT_GE(share, 0.0);
+  EXPECT_LE(share, 1.0);
+  EXPECT_GE(f["agents_arrival_rate"].get<double>(), p["agents_arrival_rate"].get<double>()) << "the others drive on: no fewer arrive";
 }
 
 TEST(AgvEval, APictureIsOfOneScenario) {

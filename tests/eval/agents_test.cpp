@@ -62,6 +62,30 @@ TEST(Agents, EveryContactOfAnotherAgvIsRecorded) {
   }
 }
 
+// Once the ego has succeeded it leaves the aisle: an AGV coming the other way
+// along the same line, stopped by the ego standing on its path, drives on to
+// its path end in the fleet's run, and nothing moves after that.
+TEST(Agents, TheFleetsRunDrivesTheOthersOnOnceTheEgoHasLeft) {
+  auto env = scene("goal_distance: 2\nagvs:\n  - {start: {x: 8, y: 0, theta: 3.14159265}, path: [[8, 0], [0, 0]], speed: 0.5, "
+                   "planner: tentacle-rule}\n");
+  ASSERT_TRUE(env.ok()) << env.status().to_string();
+  EXPECT_FALSE(env->step_fleet()) << "not before the ego has succeeded";
+  EXPECT_EQ(env->steps(), 0);
+  while (env->outcome() == sim::Outcome::running) env->step(0.0, 0.5);
+  ASSERT_EQ(env->outcome(), sim::Outcome::success);
+  const Pose2 ego = env->pose();
+  EXPECT_FALSE(env->other_agvs()[0].arrived);
+  int steps = 0;
+  while (env->step_fleet()) ++steps;
+  EXPECT_TRUE(env->other_agvs()[0].arrived) << "after " << steps << " steps of the fleet's run";
+  EXPECT_TRUE(env->agent_contacts().empty()) << "the ego had left: nothing in its way";
+  EXPECT_LT(env->other_agvs()[0].pose.x, ego.x - 1.0) << "it passed where the ego stood";
+  EXPECT_LE(env->steps(), env->fleet_max_steps());
+  const Pose2 parked = env->other_agvs()[0].pose;
+  EXPECT_FALSE(env->step_fleet()) << "every driven AGV arrived";
+  EXPECT_EQ(env->other_agvs()[0].pose.x, parked.x);
+}
+
 TEST(Agents, ScenarioFilesNameThePlanner) {
   EXPECT_NE(sim::parse_scenario(kAisle + "agvs:\n  - {start: {x: 5, y: 0}, path: [[5, 0], [9, 0]], planner: psychic}\n")
                 .status().message().find("expected blind | tentacle-rule | drl"),

@@ -134,6 +134,19 @@ TEST(Metrics, SummaryRatesAndStaticCollisions) {
   EXPECT_DOUBLE_EQ(s.mean_time_s, 10.0);        // successes only
   EXPECT_DOUBLE_EQ(s.mean_path_ratio, 1.1);
   EXPECT_DOUBLE_EQ(s.decision_p50_us, 3.0);
+  EXPECT_TRUE(std::isnan(s.fleet_arrival_rate)) << "no fleet's run";
+}
+
+// The fleet's share counts the ego (its success) with the AGVs that drive
+// themselves (their arrivals), over the episodes that had the fleet's run.
+TEST(Metrics, FleetArrivalCountsTheEgoWithTheOthers) {
+  EpisodeMetrics two, one, alone;
+  two.outcome = sim::Outcome::success, two.fleet_run = true, two.agents_driven = 2, two.agents_arrived = 1;
+  one.outcome = sim::Outcome::timeout, one.fleet_run = true, one.agents_driven = 1, one.agents_arrived = 0;
+  alone.outcome = sim::Outcome::success, alone.fleet_run = true;  // no others: not a fleet
+  const EvalSummary s = summarize({two, one, alone});
+  EXPECT_DOUBLE_EQ(s.fleet_arrival_rate, 2.0 / 5.0);
+  EXPECT_DOUBLE_EQ(s.agents_arrival_rate, 1.0 / 3.0);
 }
 
 }  // namespace

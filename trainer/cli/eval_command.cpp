@@ -28,7 +28,7 @@ struct EvalArgs {
   int episodes = -1;
   int pick = -1;  // only this scenario of the suite
   std::uint64_t seed = 1;
-  bool json = false, shield = false, straight = false, markdown = false;
+  bool json = false, shield = false, straight = false, markdown = false, fleet = false;
 };
 
 int fail(const Status& s) { return cli::fail("eval", s); }
@@ -57,7 +57,8 @@ nlohmann::json summary_json(const eval::EvalSummary& s) {
           {"decision_p50_us", s.decision_p50_us},
           {"decision_p99_us", s.decision_p99_us},
           {"agents_arrival_rate", json_number(s.agents_arrival_rate)},
-          {"agents_contact_rate", json_number(s.agents_contact_rate)}};
+          {"agents_contact_rate", json_number(s.agents_contact_rate)},
+          {"fleet_arrival_rate", json_number(s.fleet_arrival_rate)}};
 }
 
 const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_rate", "at_fault_collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
@@ -79,13 +80,15 @@ std::string csv_text(const std::string& v) {
 std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenario>& scenarios,
                          const std::vector<std::pair<std::string, std::vector<eval::EpisodeMetrics>>>& per_planner) {
   std::ostringstream csv;
-  csv << "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m\n";
+  csv << "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
+         "agents_driven,agents_arrived\n";
   for (const auto& [planner, episodes] : per_planner)
     for (std::size_t i = 0; i < episodes.size(); ++i) {
       const eval::EpisodeMetrics& e = episodes[i];
       csv << csv_text(suite) << "," << planner << "," << i << "," << csv_text(scenarios[i].name) << "," << sim::to_string(e.outcome) << ","
           << csv_text(e.contact_with) << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
-          << e.rms_lateral << "," << csv_text(e.nearest_at_end) << "," << json_number(e.gap_at_end) << "\n";
+          << e.rms_lateral << "," << csv_text(e.nearest_at_end) << "," << json_number(e.gap_at_end) << "," << e.agents_driven << ","
+          << e.agents_arrived << "\n";
     }
   return csv.str();
 }
@@ -122,6 +125,9 @@ void print_markdown(const std::string& suite, const std::vector<std::pair<std::s
     }
     std::printf("\n");
   }
+  for (const auto& [name, j] : rows)
+    if (const double v = j["fleet_arrival_rate"].get<double>(); v >= 0)
+      std::printf("\n%s, the fleet's run: %.1f %% of the AGVs (the ego and those driving themselves) reached their targets\n", name.c_str(), 100 * v);
 }
 
 int run_eval(const EvalArgs& a) {
@@ -193,7 +199,7 @@ int run_eval(const EvalArgs& a) {
     std::vector<eval::EpisodeRecord> records;
     auto summary = eval::evaluate(*factory, scenarios, env_cfg, single ? &records : nullptr,
                                   {.fan_every = single ? 30 : 0, .record_frames = single && (!a.video.empty() || !a.png.empty()),
-                                   .record_free_views = !a.decisions_csv.empty()});
+                                   .record_free_views = !a.decisions_csv.empty(), .fleet = a.fleet});
     if (!summary.ok()) return fail(summary.status());
     if (!a.video.empty()) {
       const std::string title = scenarios[0].name + "  planner " + planners[i] + "  outcome " + sim::to_string(records[0].outcome);
@@ -263,6 +269,9 @@ Runner add_eval_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Seed set of the random suites (never used in training; 0 is the trainer's validation set)")->check(seed_check());
   sub->add_flag("--shield", args->shield, "drl with the safety shield (off by default: judge the policy itself)");
   sub->add_flag("--straight", args->straight, "--scenario random: straight aisles only");
+  sub->add_flag("--fleet", args->fleet,
+                "After the ego's success, run the AGVs that drive themselves on until each has arrived: fleet_arrival_rate "
+                "(the ego and the others reaching their targets); arrived AGVs leave the aisle");
   sub->add_option("--png", args->png, "Picture of a single-scenario suite with every planner's trajectory");
   sub->add_option("--csv", args->csv, "Also write the metrics to this CSV file");
   sub->add_option("--episodes-csv", args->episodes_csv, "Also write one row per episode and planner (outcome, contact, what stood nearest at the end)");

@@ -67,6 +67,10 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
   rec.outcome = env.outcome();
   rec.contact = env.contact();
   rec.steps = env.steps();
+  if (opts.fleet) {
+    rec.fleet_run = true;
+    while (env.step_fleet()) record_frame();
+  }
   std::vector<bool> touched(env.other_agvs().size(), false);
   for (const sim::AgentContact& c : env.agent_contacts()) touched[static_cast<std::size_t>(c.agv)] = true;
   for (std::size_t i = 0; i < env.other_agvs().size(); ++i) {

@@ -44,8 +44,10 @@ struct EpisodeRecord {
   std::vector<SceneFrame> frames;  // with record_frames: the start, then one per step
   std::vector<FreeView> free_views;  // with record_free_views: one per decision
   // The other AGVs that drive themselves (not blind): how many, how many
-  // reached their path end, how many touched anything.
+  // reached their path end, how many touched anything (by the end of the
+  // fleet's run where there was one).
   int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;
+  bool fleet_run = false;  // with EpisodeOptions::fleet
 };
 
 struct EpisodeOptions {
@@ -53,6 +55,10 @@ struct EpisodeOptions {
   int state_every = 0;  // record the state every this many steps (0: never)
   bool record_frames = false;  // record every mover's position at every step
   bool record_free_views = false;  // record a FreeView at every decision
+  // After the ego's success, run the other AGVs on until each has arrived
+  // (sim::Environment::step_fleet): whether the whole fleet gets through,
+  // not only the ego. The ego's outcome, steps and metrics stay its own.
+  bool fleet = false;
 };
 
 EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, StateBuilder& builder,

@@ -42,6 +42,7 @@ struct EpisodeMetrics {
   bool at_fault_collision = false;  // a collision the ego caused (not hit while standing or moving away)
   double reward = 0.0;
   int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;  // the other AGVs that drive themselves
+  bool fleet_run = false;  // the others ran on after the ego's success (EpisodeOptions::fleet)
   std::string contact_with;  // what the ego touched first ("obstacle 2", "moving obstacle 1", "agv 0", "edge", "wall"), or empty
   // What was nearest the ego when the episode ended, and how far (centre to
   // centre less an obstacle's radius): why a timeout stood still.
@@ -66,6 +67,10 @@ struct EvalSummary {
   // share that reached its path end by the end of the episode, and the share
   // that touched anything.
   double agents_arrival_rate = NAN, agents_contact_rate = NAN;
+  // With the fleet's run, over the episodes with AGVs that drive themselves:
+  // of all those AGVs and the ego, the share that reached its target (the
+  // ego: success; the others: their path end); NaN without.
+  double fleet_arrival_rate = NAN;
   std::vector<EpisodeMetrics> per_episode;  // filled by evaluate(), in scenario order
 };
 

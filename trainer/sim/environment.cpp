@@ -98,7 +98,8 @@ void Environment::gather_geometry() {
   segments_.clear();
   wall_count_ = walls_near(pose_.position(), cfg_.laser.range_max + cfg_.body.length, segments_).size();
   for (const OtherAgv& a : agvs_)
-    for (const Segment& s : cfg_.body.sides(a.pose)) segments_.push_back(s);
+    if (present(a))
+      for (const Segment& s : cfg_.body.sides(a.pose)) segments_.push_back(s);
 }
 
 void Environment::move_others() {
@@ -135,9 +136,9 @@ void Environment::move_others() {
 
 bool Environment::near_an_agv(const Circle& c) const {
   const Circle wider{c.center, c.radius + 0.1};
-  if (overlaps(cfg_.body, pose_, wider)) return true;
+  if (ego_present() && overlaps(cfg_.body, pose_, wider)) return true;
   for (const OtherAgv& a : agvs_)
-    if (overlaps(cfg_.body, a.pose, wider)) return true;
+    if (present(a) && overlaps(cfg_.body, a.pose, wider)) return true;
   return false;
 }
 
@@ -152,9 +153,10 @@ DriveCommand Environment::drive_agent(std::size_t i) {
   if (a.halted) return {};
   std::vector<Segment> seen;
   walls_near(a.pose.position(), cfg_.laser.range_max + cfg_.body.length, seen);
-  for (const Segment& s : cfg_.body.sides(pose_)) seen.push_back(s);
+  if (ego_present())
+    for (const Segment& s : cfg_.body.sides(pose_)) seen.push_back(s);
   for (std::size_t j = 0; j < agvs_.size(); ++j)
-    if (j != i)
+    if (j != i && present(agvs_[j]))
       for (const Segment& s : cfg_.body.sides(agvs_[j].pose)) seen.push_back(s);
   std::vector<float> ranges(static_cast<std::size_t>(cfg_.laser.beams));
   scanner_.scan(a.pose, circles_, seen, &rng_, ranges);
@@ -171,9 +173,9 @@ bool Environment::rear_field_blocked(int agv, double distance) const {
   const Pose2 back = drive_arc(agv == kEgo ? pose_ : agvs_[static_cast<std::size_t>(agv)].pose, 0.0, -distance);
   for (const Circle& c : circles_)
     if (overlaps(cfg_.body, back, c)) return true;
-  if (agv != kEgo && overlaps(cfg_.body, back, cfg_.body, pose_)) return true;
+  if (agv != kEgo && ego_present() && overlaps(cfg_.body, back, cfg_.body, pose_)) return true;
   for (std::size_t j = 0; j < agvs_.size(); ++j)
-    if (static_cast<int>(j) != agv && overlaps(cfg_.body, back, cfg_.body, agvs_[j].pose)) return true;
+    if (static_cast<int>(j) != agv && present(agvs_[j]) && overlaps(cfg_.body, back, cfg_.body, agvs_[j].pose)) return true;
   for (std::size_t k = 0; k < wall_count_; ++k)
     if (overlaps(cfg_.body, back, segments_[k])) return true;
   return false;
@@ -186,12 +188,12 @@ void Environment::record_agent_contacts() {
   };
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     OtherAgv& a = agvs_[i];
-    if (a.halted) continue;
+    if (a.halted || !present(a)) continue;
     std::optional<std::pair<Contact::Kind, int>> hit;
     for (std::size_t k = 0; k < circles_.size() && !hit; ++k)
       if (overlaps(cfg_.body, a.pose, circles_[k])) hit.emplace(Contact::Kind::obstacle, static_cast<int>(k));
     for (std::size_t j = 0; j < agvs_.size() && !hit; ++j)
-      if (j != i && overlaps(cfg_.body, a.pose, cfg_.body, agvs_[j].pose)) hit.emplace(Contact::Kind::agv, static_cast<int>(j));
+      if (j != i && present(agvs_[j]) && overlaps(cfg_.body, a.pose, cfg_.body, agvs_[j].pose)) hit.emplace(Contact::Kind::agv, static_cast<int>(j));
     std::vector<Segment> walls;
     for (const Segment& w : walls_near(a.pose.position(), cfg_.body.length, walls))
       if (!hit && overlaps(cfg_.body, a.pose, w)) hit.emplace(map_ ? Contact::Kind::wall : Contact::Kind::edge, -1);
@@ -294,6 +296,27 @@ StepResult Environment::step(double curvature, double speed) {
   if (outcome_ == Outcome::running && steps_ >= max_steps_) outcome_ = Outcome::timeout;
   r.outcome = outcome_;
   return r;
+}
+
+bool Environment::step_fleet() {
+  if (outcome_ != Outcome::success || steps_ >= fleet_max_steps()) return false;
+  bool running = false;
+  for (const OtherAgv& a : agvs_) running = running || (a.driver && !a.arrived && !a.halted);
+  if (!running) return false;
+  fleet_run_ = true;
+  move_others();
+  ++steps_;
+  gather_geometry();
+  record_agent_contacts();
+  return true;
+}
+
+int Environment::fleet_max_steps() const {
+  int limit = max_steps_;
+  for (const OtherAgv& a : agvs_)
+    if (a.driver)
+      limit = std::max(limit, static_cast<int>(std::ceil(cfg_.timeout_factor * a.path.length() / (std::max(1e-3, a.speed) * cfg_.dt))));
+  return limit;
 }
 
 }  // namespace agv::sim

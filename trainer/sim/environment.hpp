@@ -127,10 +127,25 @@ class Environment {
   // under the ego's rear safety field, as every AGV here reverses).
   StepResult step(double curvature, double speed);
 
+  // The fleet's run, after the ego has succeeded (agv eval --fleet): the ego
+  // has left the aisle, and so does every driven AGV once it arrives at its
+  // path end (it drives on out of the aisle, no longer in anyone's way).
+  // Moves everything else one step; false (and nothing moved) once every
+  // driven AGV has arrived or stopped for good after a contact, when the ego
+  // has not succeeded, or after fleet_max_steps().
+  bool step_fleet();
+  // Steps from the start the fleet's run may last: the ego's limit, or the
+  // longest driven AGV's path at the ego's timeout factor if that is longer.
+  int fleet_max_steps() const;
+
  private:
   Environment(const EnvConfig& cfg, GlobalPath path) : cfg_(cfg), path_(std::move(path)), scanner_(cfg.laser, cfg.range_noise) {}
   void move_others();
   bool near_an_agv(const Circle& c) const;
+  // Whether AGV `a` (the ego: ego_present()) is still in the world: all are,
+  // but in the fleet's run (step_fleet) those that arrived have left.
+  bool present(const OtherAgv& a) const { return !(fleet_run_ && a.arrived); }
+  bool ego_present() const { return !fleet_run_; }
   DriveCommand drive_agent(std::size_t i);
   static constexpr int kEgo = -1;
   bool rear_field_blocked(int agv, double distance) const;  // agv: an index into agvs_, or kEgo
@@ -154,6 +169,7 @@ class Environment {
   int steps_ = 0;
   int max_steps_ = 0;
   Outcome outcome_ = Outcome::running;
+  bool fleet_run_ = false;  // step_fleet() has begun: the ego has left
   std::optional<Contact> contact_;
   std::vector<AgentContact> agent_contacts_;
   ProtectiveField field_;
