@@ -6,6 +6,7 @@
 #include "eval/episode.hpp"
 #include "policies/scripted_policies.hpp"
 #include "sim/environment.hpp"
+#include "sim/footprint.hpp"
 
 namespace agv::sim {
 namespace {
@@ -46,6 +47,28 @@ TEST(RandomScenario, SameSeedSameScenario) {
     EXPECT_EQ(a.obstacles[i].motion.velocity.x, b.obstacles[i].motion.velocity.x);
   }
   EXPECT_EQ(a.start.theta, b.start.theta);
+}
+
+// Other AGVs start clear of the obstacles, the ego and each other: one that
+// started inside a pallet was halted by its contact at the first step and
+// stood there for good (every multi-agv scene's "others touched").
+TEST(RandomScenario, OtherAgvsStartClearOfEverything) {
+  RandomScenarioConfig rc;
+  rc.other_agvs = 3, rc.obstacles_min = 0, rc.obstacles_max = 2, rc.same_way_probability = 0.5;  // as multi-agv's busiest scenes
+  const Footprint body;
+  int agvs = 0;
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    const Scenario sc = random_scenario(rc, 7000 + seed);
+    for (std::size_t i = 0; i < sc.agvs.size(); ++i) {
+      const Pose2& a = sc.agvs[i].start;
+      for (const ObstacleSpec& o : sc.obstacles) EXPECT_FALSE(overlaps(body, a, Circle{o.position, o.radius + 0.09})) << seed;
+      EXPECT_FALSE(overlaps(body, a, body, sc.start)) << seed;
+      for (std::size_t j = 0; j < i; ++j) EXPECT_FALSE(overlaps(body, a, body, sc.agvs[j].start)) << seed;
+    }
+    agvs += static_cast<int>(sc.agvs.size());
+    ASSERT_TRUE(Environment::create(sc, {}).ok()) << seed;
+  }
+  EXPECT_GE(agvs, 3 * 300 * 85 / 100) << "moved on along the aisle, few left out";
 }
 
 TEST(RandomScenario, TheTentacleRuleSolvesMostStaticLayouts) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "agv/global_path.hpp"
+#include "sim/footprint.hpp"
 #include "sim/rng.hpp"
 
 namespace agv::sim {
@@ -26,6 +27,23 @@ Status RandomScenarioConfig::validate() const {
     return {StatusCode::invalid_argument, "min_gap must be positive and leave room for obstacles"};
   return Status::Ok();
 }
+
+namespace {
+
+// Whether an AGV body at `start` keeps kStartClearance from the scene's
+// obstacles (where they stand at the start), the ego and the AGVs placed so far.
+bool start_is_free(const Pose2& start, const Scenario& sc) {
+  constexpr double kStartClearance = 0.1;  // [m]
+  const Footprint body, wider{body.length + 2.0 * kStartClearance, body.width + 2.0 * kStartClearance};
+  for (const ObstacleSpec& o : sc.obstacles)
+    if (overlaps(wider, start, Circle{o.position, o.radius})) return false;
+  if (overlaps(wider, start, body, sc.start)) return false;
+  for (const AgvSpec& a : sc.agvs)
+    if (overlaps(wider, start, body, a.start)) return false;
+  return true;
+}
+
+}  // namespace
 
 Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
   Rng rng(seed ^ 0x5ce7a1105ce7a110ULL);
@@ -127,25 +145,36 @@ Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
 
   // Oncoming AGVs: start beyond the goal on the left half and drive back
   // along the path, offset to their right. Same-way AGVs: start ahead of the
-  // ego on the right half and drive on to the aisle's end.
+  // ego on the right half and drive on to the aisle's end. A start that
+  // would touch an obstacle, the ego or an AGV placed before moves on along
+  // the aisle in 0.5 m steps; one with no room before the aisle's end is
+  // left out (no draw depends on it: the rest of the scene stays the same).
   for (int i = 0; i < cfg.other_agvs; ++i) {
-    AgvSpec a;
     const bool same_way = rng.bernoulli(cfg.same_way_probability);
-    const double s_start = same_way ? std::min(gp.length() - 1.0, s0 + 1.5 + 1.2 * i) : std::min(gp.length(), s0 + cfg.goal_distance + 1.0 + 1.5 * i);
+    const double last_start = same_way ? gp.length() - 1.0 : gp.length();
     const double offset = (same_way ? -0.4 : 0.5) * half;
     const double direction = same_way ? 1.0 : -1.0;
-    for (double s = s_start; same_way ? s < gp.length() + 2.0 : s > -2.0; s += 0.5 * direction) {
-      const double sc_s = std::clamp(s, 0.0, gp.length());
-      const Vec2 t = gp.tangent_at(sc_s);
-      a.path.push_back(gp.point_at(sc_s) + (s - sc_s) * t + offset * left_normal(t));
+    const std::string planner =
+        cfg.other_agv_planners[static_cast<std::size_t>(rng.uniform() * static_cast<double>(cfg.other_agv_planners.size())) %
+                               cfg.other_agv_planners.size()];
+    for (double s_start = std::min(last_start, same_way ? s0 + 1.5 + 1.2 * i : s0 + cfg.goal_distance + 1.0 + 1.5 * i);
+         s_start <= last_start + 1e-9; s_start += 0.5) {
+      const Vec2 t = gp.tangent_at(s_start);
+      const Vec2 p = gp.point_at(s_start) + offset * left_normal(t);
+      const Pose2 start{p.x, p.y, std::atan2(direction * t.y, direction * t.x)};
+      if (!start_is_free(start, sc)) continue;
+      AgvSpec a;
+      for (double s = s_start; same_way ? s < gp.length() + 2.0 : s > -2.0; s += 0.5 * direction) {
+        const double sc_s = std::clamp(s, 0.0, gp.length());
+        const Vec2 ts = gp.tangent_at(sc_s);
+        a.path.push_back(gp.point_at(sc_s) + (s - sc_s) * ts + offset * left_normal(ts));
+      }
+      a.start = start;
+      a.speed = cfg.other_agv_speed;
+      a.planner = planner;
+      sc.agvs.push_back(std::move(a));
+      break;
     }
-    const Vec2 t = gp.tangent_at(s_start);
-    const Vec2 p = std::get<Vec2>(a.path.front());
-    a.start = {p.x, p.y, std::atan2(direction * t.y, direction * t.x)};
-    a.speed = cfg.other_agv_speed;
-    a.planner = cfg.other_agv_planners[static_cast<std::size_t>(rng.uniform() * static_cast<double>(cfg.other_agv_planners.size())) %
-                                       cfg.other_agv_planners.size()];
-    sc.agvs.push_back(std::move(a));
   }
   return sc;
 }
