@@ -147,15 +147,18 @@ TEST(Agents, TheDynamicSuitesHaveWhatTheySay) {
   EXPECT_GT(crossing, 10);
   EXPECT_LT(crossing, 30);
   for (const sim::Scenario& sc : *blind) EXPECT_EQ(sc.agvs.at(0).planner, "blind");
-  int same_way = 0;
+  int same_way = 0, agvs = 0;
   for (std::size_t i = 0; i < multi->size(); ++i) {
     const sim::Scenario& sc = (*multi)[i];
-    EXPECT_EQ(sc.agvs.size(), 1 + i % 3) << "2-4 AGVs with the ego";
+    EXPECT_LE(sc.agvs.size(), 1 + i % 3) << "2-4 AGVs with the ego";
+    EXPECT_GE(sc.agvs.size(), 1u);
+    agvs += static_cast<int>(sc.agvs.size());
     for (const sim::AgvSpec& a : sc.agvs) {
       EXPECT_EQ(a.planner, "self");
       same_way += std::cos(a.start.theta - sc.start.theta) > 0;
     }
   }
+  EXPECT_GE(agvs, 57) << "of 60: an AGV is left out only where it finds no room to start";
   EXPECT_GT(same_way, 5) << "both directions";
   EXPECT_LT(same_way, 55);
 }

@@ -146,19 +146,24 @@ Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
   // Oncoming AGVs: start beyond the goal on the left half and drive back
   // along the path, offset to their right. Same-way AGVs: start ahead of the
   // ego on the right half and drive on to the aisle's end. A start that
-  // would touch an obstacle, the ego or an AGV placed before moves on along
-  // the aisle in 0.5 m steps; one with no room before the aisle's end is
-  // left out (no draw depends on it: the rest of the scene stays the same).
+  // would touch an obstacle, the ego or an AGV placed before moves along the
+  // aisle, 0.5 m farther, then nearer, then 1 m farther, ... (same-way AGVs
+  // no nearer than 1 m ahead of the ego, oncoming ones than its goal); one
+  // with no room is left out (no draw depends on it: the rest of the scene
+  // stays the same).
   for (int i = 0; i < cfg.other_agvs; ++i) {
     const bool same_way = rng.bernoulli(cfg.same_way_probability);
+    const double first_start = same_way ? s0 + 1.0 : s0 + cfg.goal_distance;
     const double last_start = same_way ? gp.length() - 1.0 : gp.length();
     const double offset = (same_way ? -0.4 : 0.5) * half;
     const double direction = same_way ? 1.0 : -1.0;
     const std::string planner =
         cfg.other_agv_planners[static_cast<std::size_t>(rng.uniform() * static_cast<double>(cfg.other_agv_planners.size())) %
                                cfg.other_agv_planners.size()];
-    for (double s_start = std::min(last_start, same_way ? s0 + 1.5 + 1.2 * i : s0 + cfg.goal_distance + 1.0 + 1.5 * i);
-         s_start <= last_start + 1e-9; s_start += 0.5) {
+    const double wanted = std::min(last_start, same_way ? s0 + 1.5 + 1.2 * i : s0 + cfg.goal_distance + 1.0 + 1.5 * i);
+    for (int k = 0; k < 2 * static_cast<int>(gp.length() / 0.5) + 2; ++k) {
+      const double s_start = wanted + 0.5 * ((k + 1) / 2) * (k % 2 == 1 ? 1.0 : -1.0);  // 0, +0.5, -0.5, +1, -1, ...
+      if (s_start > last_start + 1e-9 || s_start < first_start - 1e-9) continue;
       const Vec2 t = gp.tangent_at(s_start);
       const Vec2 p = gp.point_at(s_start) + offset * left_normal(t);
       const Pose2 start{p.x, p.y, std::atan2(direction * t.y, direction * t.x)};
