@@ -42,7 +42,7 @@ struct EpisodeMetrics {
   bool at_fault_collision = false;  // a collision the ego caused (not hit while standing or moving away)
   double reward = 0.0;
   int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;  // the other AGVs that drive themselves
-  bool fleet_run = false;  // the others ran on after the ego's success (EpisodeOptions::fleet)
+  bool fleet_run = false;  // run with EpisodeOptions::fleet (the others ran on if the ego succeeded)
   std::string contact_with;  // what the ego touched first ("obstacle 2", "moving obstacle 1", "agv 0", "edge", "wall"), or empty
   // What was nearest the ego when the episode ended, and how far (centre to
   // centre less an obstacle's radius): why a timeout stood still.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "agv/global_path.hpp"
 #include "sim/footprint.hpp"
@@ -41,6 +42,19 @@ bool start_is_free(const Pose2& start, const Scenario& sc) {
   for (const AgvSpec& a : sc.agvs)
     if (overlaps(wider, start, body, a.start)) return false;
   return true;
+}
+
+// Of the arc lengths wanted, wanted + 0.5, wanted - 0.5, wanted + 1, ...
+// within [first, last], the first where an AGV at pose_at(s) starts free.
+template <class PoseAt>
+std::optional<double> free_start(PoseAt pose_at, double wanted, double first, double last, const Scenario& sc) {
+  for (int m = 0; 0.5 * m <= last - first + 1e-9; ++m)
+    for (const double sign : {1.0, -1.0}) {
+      if (m == 0 && sign < 0.0) continue;
+      const double s = wanted + sign * 0.5 * m;
+      if (s >= first - 1e-9 && s <= last + 1e-9 && start_is_free(pose_at(s), sc)) return s;
+    }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -160,26 +174,23 @@ Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
     const std::string planner =
         cfg.other_agv_planners[static_cast<std::size_t>(rng.uniform() * static_cast<double>(cfg.other_agv_planners.size())) %
                                cfg.other_agv_planners.size()];
+    const auto pose_at = [&](double s) {
+      const Vec2 t = gp.tangent_at(s), p = gp.point_at(s) + offset * left_normal(t);
+      return Pose2{p.x, p.y, std::atan2(direction * t.y, direction * t.x)};
+    };
     const double wanted = std::min(last_start, same_way ? s0 + 1.5 + 1.2 * i : s0 + cfg.goal_distance + 1.0 + 1.5 * i);
-    for (int k = 0; k < 2 * static_cast<int>(gp.length() / 0.5) + 2; ++k) {
-      const double s_start = wanted + 0.5 * ((k + 1) / 2) * (k % 2 == 1 ? 1.0 : -1.0);  // 0, +0.5, -0.5, +1, -1, ...
-      if (s_start > last_start + 1e-9 || s_start < first_start - 1e-9) continue;
-      const Vec2 t = gp.tangent_at(s_start);
-      const Vec2 p = gp.point_at(s_start) + offset * left_normal(t);
-      const Pose2 start{p.x, p.y, std::atan2(direction * t.y, direction * t.x)};
-      if (!start_is_free(start, sc)) continue;
-      AgvSpec a;
-      for (double s = s_start; same_way ? s < gp.length() + 2.0 : s > -2.0; s += 0.5 * direction) {
-        const double sc_s = std::clamp(s, 0.0, gp.length());
-        const Vec2 ts = gp.tangent_at(sc_s);
-        a.path.push_back(gp.point_at(sc_s) + (s - sc_s) * ts + offset * left_normal(ts));
-      }
-      a.start = start;
-      a.speed = cfg.other_agv_speed;
-      a.planner = planner;
-      sc.agvs.push_back(std::move(a));
-      break;
+    const std::optional<double> s_start = free_start(pose_at, wanted, first_start, last_start, sc);
+    if (!s_start) continue;
+    AgvSpec a;
+    for (double s = *s_start; same_way ? s < gp.length() + 2.0 : s > -2.0; s += 0.5 * direction) {
+      const double sc_s = std::clamp(s, 0.0, gp.length());
+      const Vec2 t = gp.tangent_at(sc_s);
+      a.path.push_back(gp.point_at(sc_s) + (s - sc_s) * t + offset * left_normal(t));
     }
+    a.start = pose_at(*s_start);
+    a.speed = cfg.other_agv_speed;
+    a.planner = planner;
+    sc.agvs.push_back(std::move(a));
   }
   return sc;
 }
