@@ -6,8 +6,6 @@
 namespace agv {
 namespace {
 
-Vec2 direction(double angle) { return {std::cos(angle), std::sin(angle)}; }
-
 // Distance from the origin to the nearest point of segment a + u ab
 // (u in [0, 1]) inside the wedge; a negative value when none lies inside.
 double nearest_in_wedge(Vec2 a, Vec2 ab, const SectorWedge& w) {

@@ -24,8 +24,9 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   wedges_ = sector_wedges(spec_.laser, spec_.sectors);
   beam_cos_.resize(n);
   beam_sin_.resize(n);
-  xs_.resize(n);
-  ys_.resize(n);
+  const std::size_t padded = (static_cast<std::size_t>(n) + 7) / 8 * 8;
+  xs_.assign(padded, std::numeric_limits<float>::quiet_NaN());
+  ys_.assign(padded, std::numeric_limits<float>::quiet_NaN());
   previous_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   range_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   closing_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
@@ -46,12 +47,31 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
     sector_of_beam_[i] = spec_.sector_of(i);
     ++sector_beams_[sector_of_beam_[i]];
   }
+  reference_reach_ = reference_reach();
+  runs_per_tentacle_ = (spec_.sectors + 1) / 2;
+  point_runs_.resize(curvatures_.size() * runs_per_tentacle_);
+  point_run_count_.assign(curvatures_.size(), 0);
   // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.
   sector_angle_.resize(static_cast<std::size_t>(sectors));
   for (int k = 0, first = 0; k < sectors; first += sector_beams_[k], ++k) {
     const int last = first + sector_beams_[k] - 1;
     sector_angle_[k] = spec_.laser.mount_yaw + spec_.laser.angle((first + std::max(first, last)) / 2);
   }
+}
+
+std::vector<float> StateBuilder::reference_reach() const {
+  const LaserConfig& laser = spec_.laser;
+  const int sectors = spec_.sectors;
+  std::vector<float> reach(curvatures_.size() * static_cast<std::size_t>(sectors), -std::numeric_limits<float>::infinity());
+  for (std::size_t t = 0; t < curvatures_.size(); ++t) {
+    for (int i = 0; i < laser.beams; ++i) {
+      const double d = farthest_along_ray(curvatures_[t], spec_.zones.warning, laser.mount, direction(laser.mount_yaw + laser.angle(i)));
+      // A millimetre more: the returns are worked out in float.
+      float& r = reach[t * sectors + sector_of_beam_[i]];
+      r = std::max(r, static_cast<float>(d + 1e-3));
+    }
+  }
+  return reach;
 }
 
 void StateBuilder::prepare(const GlobalPath& path) {
@@ -61,32 +81,49 @@ void StateBuilder::prepare(const GlobalPath& path) {
 }
 
 void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float> sector_min) {
-  // Sector by sector (each sector's beams are consecutive), in branch-free
-  // loops the compiler vectorizes; readings as laser_scan.hpp reads them.
+  // Readings as laser_scan.hpp reads them, in branch-free loops the compiler
+  // vectorizes (through plain pointers: stores through a vector's operator[]
+  // could alias its own members, which keeps the loops scalar). First every
+  // beam to a point, an invalid or no-return reading to a NaN one; then each
+  // sector's minimum and invalid count (its beams are consecutive).
   const LaserConfig& laser = spec_.laser;
   const float* r = ranges.data();
+  const float* bc = beam_cos_.data();
+  const float* bs = beam_sin_.data();
+  float* xs = xs_.data();
+  float* ys = ys_.data();
   const RangeLimits limits(laser);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inv_max = static_cast<float>(1.0 / laser.range_max);
   const float mx = static_cast<float>(laser.mount.x), my = static_cast<float>(laser.mount.y);
+  const int n = laser.beams;
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    const float range = limits.unknown(r[i]) | limits.no_return(r[i]) ? nan : r[i];
+    xs[i] = mx + range * bc[i];
+    ys[i] = my + range * bs[i];
+  }
   blind_sectors_ = 0;
+  const float range_min = static_cast<float>(laser.range_min);
   for (int k = 0, first = 0; k < spec_.sectors; first += sector_beams_[k], ++k) {
     const int end = first + sector_beams_[k];
-    // Invalid beams first: isolated ones are dropped, a blind sector's are
-    // obstacles at range_min.
     int unknown = 0;
-#pragma omp simd reduction(+ : unknown)
-    for (int i = first; i < end; ++i) unknown += limits.unknown(r[i]);
-    const bool blind = unknown > laser.blind_share * sector_beams_[k];
-    blind_sectors_ += blind;
-    const float unknown_at = blind ? static_cast<float>(laser.range_min) : nan;
-    float m = 1.0f;
-#pragma omp simd reduction(min : m)
+    float m = 1.0f;  // no return: the sector's far end
+#pragma omp simd reduction(+ : unknown) reduction(min : m)
     for (int i = first; i < end; ++i) {
-      const float range = limits.unknown(r[i]) ? unknown_at : (limits.no_return(r[i]) ? nan : r[i]);
-      xs_[i] = mx + range * beam_cos_[i];
-      ys_[i] = my + range * beam_sin_[i];
-      const float normalized = range == range ? range * inv_max : 1.0f;  // NaN: no return, the sector's far end
+      const bool invalid = limits.unknown(r[i]);
+      unknown += invalid;
+      const float normalized = invalid | limits.no_return(r[i]) ? 1.0f : r[i] * inv_max;
       m = m < normalized ? m : normalized;
+    }
+    // An isolated invalid beam is dropped; a blind sector's are obstacles at range_min.
+    if (unknown > laser.blind_share * sector_beams_[k]) {
+      ++blind_sectors_;
+      m = std::min(m, range_min * inv_max);
+      for (int i = first; i < end; ++i) {
+        if (!limits.unknown(r[i])) continue;
+        xs[i] = mx + range_min * bc[i];
+        ys[i] = my + range_min * bs[i];
+      }
     }
     sector_min[k] = m;
     laser_min_[k] = m * static_cast<float>(laser.range_max);  // before the lane edges join in: closing speeds are the laser's
@@ -107,8 +144,8 @@ void StateBuilder::update_motion(const Observation& obs, std::span<const float> 
   }
   update_closing(obs, usable ? dt : 0.0);
   std::copy(range_.begin(), range_.end(), previous_.begin());
-  std::copy(xs_.begin(), xs_.end(), previous_xs_.begin());
-  std::copy(ys_.begin(), ys_.end(), previous_ys_.begin());
+  std::copy_n(xs_.begin(), previous_xs_.size(), previous_xs_.begin());
+  std::copy_n(ys_.begin(), previous_ys_.size(), previous_ys_.begin());
   previous_pose_ = obs.pose;
   previous_stamp_ = obs.stamp;
   have_previous_ = obs.stamp >= 0.0;
@@ -200,8 +237,42 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
   }
 }
 
+// Per reference tentacle, the runs of consecutive sectors whose nearest
+// return lies within D_b's reach: the other returns lie in neither zone.
+// Each run is rounded up to whole vectors of 8 (what it takes in beyond its
+// sectors are real returns or the NaN padding: counting them changes
+// nothing, and the point pass then has no scalar tail).
+void StateBuilder::find_point_runs() {
+  const int sectors = spec_.sectors;
+  auto whole_vectors = [&](std::size_t first, std::size_t end) { return std::min(first + (end - first + 7) / 8 * 8, xs_.size()); };
+  for (std::size_t t = 0; t < curvatures_.size(); ++t) {
+    const float* reach = reference_reach_.data() + t * sectors;
+    PointRun* runs = point_runs_.data() + t * runs_per_tentacle_;
+    int count = 0;
+    for (int k = 0, first = 0; k < sectors;) {
+      const int start = first;
+      while (k < sectors && laser_min_[k] <= reach[k]) first += sector_beams_[k++];
+      if (first > start) {
+        const std::size_t run = static_cast<std::size_t>(start), end = static_cast<std::size_t>(first);
+        if (count > 0 && runs[count - 1].end >= run) runs[count - 1].end = whole_vectors(runs[count - 1].first, end);
+        else runs[count++] = {run, whole_vectors(run, end)};
+      }
+      if (k < sectors) first += sector_beams_[k++];
+    }
+    point_run_count_[t] = count;
+  }
+}
+
+ZoneFreeLengths StateBuilder::reference_free_lengths(int tentacle) const {
+  const std::span<const PointRun> runs(point_runs_.data() + static_cast<std::size_t>(tentacle) * runs_per_tentacle_,
+                                       static_cast<std::size_t>(point_run_count_[tentacle]));
+  return free_lengths(curvatures_[tentacle], spec_.zones, xs_, ys_, runs, near_edges_);
+}
+
 ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
-  return free_lengths(curvature, spec_.zones, xs_, ys_, near_edges_);
+  for (std::size_t t = 0; t < curvatures_.size(); ++t)
+    if (curvatures_[t] == curvature) return reference_free_lengths(static_cast<int>(t));
+  return free_lengths(curvature, spec_.zones, points_x(), points_y(), near_edges_);
 }
 
 Status StateBuilder::build(const Observation& obs, std::span<float> state) {
@@ -222,12 +293,13 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   // length of each reference tentacle.
   collect_near_edges(path, obs.pose);
   scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
+  find_point_runs();
   add_lane_to_sectors(spec_.laser, wedges_, lane_edges_, state.subspan(0, spec_.sectors));
   update_motion(obs, state.subspan(0, spec_.sectors), state);
   float* free_s = state.data() + spec_.free_length_offset();
   float* free_b = free_s + spec_.tentacles.n;
   for (int k = 0; k < spec_.tentacles.n; ++k) {
-    const ZoneFreeLengths f = free_lengths_for(curvatures_[k]);
+    const ZoneFreeLengths f = reference_free_lengths(k);
     free_s[k] = static_cast<float>(f.collision / spec_.zones.collision.length);
     free_b[k] = static_cast<float>(f.warning / spec_.zones.warning.length);
   }

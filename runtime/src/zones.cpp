@@ -269,10 +269,15 @@ PointKeys point_keys(double curvature, const ZoneKeys& zs, const ZoneKeys& zb, s
 }  // namespace
 
 ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
-                             std::span<const Segment> edges) {
+                             std::span<const PointRun> runs, std::span<const Segment> edges) {
   const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
-  const PointKeys points = point_keys(curvature, s, b, xs, ys);
-  double key_s = points.collision, key_b = points.warning;
+  double key_s = std::numeric_limits<double>::infinity(), key_b = key_s;
+  for (const PointRun& run : runs) {
+    const std::size_t n = run.end - run.first;
+    const PointKeys points = point_keys(curvature, s, b, xs.subspan(run.first, n), ys.subspan(run.first, n));
+    key_s = std::min(key_s, static_cast<double>(points.collision));
+    key_b = std::min(key_b, static_cast<double>(points.warning));
+  }
   for (const Segment& e : edges) {
     const Segment m{mirror_if_right(curvature, e.a), mirror_if_right(curvature, e.b)};
     if (!b.may_touch(m)) continue;  // nor D_s, which lies inside D_b
@@ -284,6 +289,68 @@ ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::spa
     if (warning < key_s) key_s = std::min(key_s, s.of(m));
   }
   return {s.length(key_s), b.length(key_b)};
+}
+
+ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                             std::span<const Segment> edges) {
+  const PointRun all{0, std::min(xs.size(), ys.size())};
+  return free_lengths(curvature, zones, xs, ys, std::span(&all, 1), edges);
+}
+
+namespace {
+
+// The rectangle's farthest point along the ray (slab clipping), -inf: missed.
+double farthest_in_box(const Box& box, Vec2 o, Vec2 u) {
+  double enter = 0.0, leave = std::numeric_limits<double>::infinity();
+  const double lo[2] = {box.x_min, box.y_min}, hi[2] = {box.x_max, box.y_max}, from[2] = {o.x, o.y}, along[2] = {u.x, u.y};
+  for (int a = 0; a < 2; ++a) {
+    if (along[a] == 0.0) {
+      if (from[a] < lo[a] || from[a] > hi[a]) return -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double t0 = (lo[a] - from[a]) / along[a], t1 = (hi[a] - from[a]) / along[a];
+    enter = std::max(enter, std::min(t0, t1));
+    leave = std::min(leave, std::max(t0, t1));
+  }
+  return enter <= leave ? leave : -std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double farthest_along_ray(double curvature, const Band& band, Vec2 origin, Vec2 direction) {
+  const Vec2 o = mirror_if_right(curvature, origin), u = mirror_if_right(curvature, direction);
+  if (std::abs(curvature) < kStraight) return farthest_in_box({0.0, band.length, -0.5 * band.width, 0.5 * band.width}, o, u);
+  // Along the ray the band's points form intervals whose ends are where the
+  // ray crosses the band's boundary: its inner or outer circle, or the
+  // radial lines of its start (psi = 0) and end (psi = phi_max). The farthest
+  // crossing that lies on the band (to rounding) is the answer.
+  const ArcBand arc(std::abs(curvature), band);
+  constexpr double kTolerance = 1e-9;
+  double best = -std::numeric_limits<double>::infinity();
+  auto consider = [&](double t) {
+    if (!(t >= 0.0) || t <= best) return;
+    const Vec2 q = o + t * u;
+    const double rho = norm(q - arc.center);
+    if (rho < arc.inner - kTolerance || rho > arc.outer + kTolerance) return;
+    const double psi = wrap_positive(arc.angle_of(q));
+    if (arc.phi_max < kTwoPi && psi > arc.phi_max + kTolerance && psi < kTwoPi - kTolerance) return;
+    best = t;
+  };
+  consider(0.0);
+  const Vec2 w = o - arc.center;
+  const double half_b = dot(w, u), c = norm2(w);
+  for (double rho : {arc.inner, arc.outer}) {
+    const double disc = half_b * half_b - (c - rho * rho);
+    if (disc < 0.0) continue;
+    consider(-half_b - std::sqrt(disc));
+    consider(-half_b + std::sqrt(disc));
+  }
+  for (double psi : {0.0, arc.phi_max}) {
+    const Vec2 e{std::sin(psi), -std::cos(psi)};  // from C towards the band's cross-section at psi
+    const double denom = cross(u, e);
+    if (denom != 0.0) consider(cross(arc.center - o, e) / denom);
+  }
+  return best;
 }
 
 }  // namespace agv

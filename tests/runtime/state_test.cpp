@@ -362,8 +362,12 @@ TEST(StateBuilderExact, FreeLengthsEqualTheBruteForceOverEveryWallAndReturn) {
     const double s = uniform(0.0, path.length());
     const Vec2 p = path.point_at(s) + uniform(-0.6, 0.6) * left_normal(path.tangent_at(s));
     const Pose2 pose{p.x, p.y, std::atan2(path.tangent_at(s).y, path.tangent_at(s).x) + uniform(-0.5, 0.5)};
-    const double share = q % 2 ? 0.02 : 0.0;  // half the poses see walls only
-    for (float& r : ranges) r = uniform(0.0, 1.0) < share ? static_cast<float>(uniform(0.2, 4.0)) : std::numeric_limits<float>::infinity();
+    // A third of the poses see walls only, a third a few returns, a third
+    // returns on every beam out to the laser's range: most beyond a zone's
+    // reach (the builder drops those), some just inside it.
+    const double share = q % 3 == 0 ? 0.0 : (q % 3 == 1 ? 0.02 : 1.0);
+    const double farthest = q % 3 == 2 ? spec.laser.range_max : 4.0;
+    for (float& r : ranges) r = uniform(0.0, 1.0) < share ? static_cast<float>(uniform(0.2, farthest)) : std::numeric_limits<float>::infinity();
     ASSERT_TRUE(builder.build({ranges, pose, 0.5, &path}, state).ok());
     for (double curvature : {-2.0, -0.7, -0.1, 0.0, 0.3, 1.1, 2.0}) {
       ZoneFreeLengths want = free_lengths(curvature, spec.zones, builder.points_x(), builder.points_y());

@@ -213,6 +213,39 @@ TEST(ZoneClass, EachBranchOfEquation4) {
   EXPECT_EQ(zone_reward(classify(warn_edge_only)), -0.1);
 }
 
+// The pruning of the point pass is exact only if no point the pass would
+// count lies farther along its ray than farthest_along_ray says: checked on
+// a 1 mm grid along random rays, with the pass itself (one point at a time)
+// as the judge of what is in the band; and the bound is tight to the grid.
+TEST(FarthestAlongRay, NoPointOfTheBandLiesFartherAndTheFarthestIsReached) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const TentacleFamily fam;
+  int hit = 0, missed = 0;
+  for (int q = 0; q < 400; ++q) {
+    const double curvature = q % 4 == 0 ? 0.0 : (q % 4 == 1 ? fam.curvature(q % fam.n) : (unit(rng) - 0.5) * 6.0);
+    const Band band{0.3 + 0.6 * unit(rng), 0.5 + 3.0 * unit(rng)};
+    const ZoneConfig judge{band, band};
+    const Vec2 origin{0.6 * unit(rng) - 0.2, 0.4 * unit(rng) - 0.2};
+    const double angle = (unit(rng) - 0.5) * 2.0 * M_PI;
+    const Vec2 u{std::cos(angle), std::sin(angle)};
+    const double reach = farthest_along_ray(curvature, band, origin, u);
+    double farthest = -std::numeric_limits<double>::infinity();
+    for (double t = 0.0; t < band.length + band.width + 1.0; t += 1e-3) {
+      const float x = static_cast<float>(origin.x + t * u.x), y = static_cast<float>(origin.y + t * u.y);
+      if (free_lengths(curvature, judge, std::span(&x, 1), std::span(&y, 1)).warning < band.length) farthest = t;
+    }
+    if (std::isfinite(reach)) ++hit;
+    else ++missed;
+    ASSERT_LE(farthest, reach + 1e-5) << "ray " << q << " curvature " << curvature;
+    if (std::isfinite(reach)) {
+      ASSERT_GE(farthest, reach - 2e-3) << "ray " << q << " curvature " << curvature;
+    }
+  }
+  EXPECT_GT(hit, 100);  // both kinds of ray were tried
+  EXPECT_GT(missed, 20);
+}
+
 TEST(ZoneConfig, ValidateRequiresTheWarningZoneToContainTheCollisionZone) {
   EXPECT_TRUE(ZoneConfig{}.validate().ok());
   EXPECT_FALSE((ZoneConfig{{0.9, 1.5}, {0.8, 3.0}}).validate().ok());

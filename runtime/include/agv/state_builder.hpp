@@ -41,8 +41,8 @@ class StateBuilder {
   Status build(const Observation& obs, std::span<float> state);
 
   // Results of the last build(), for the safety shield and for drawing.
-  std::span<const float> points_x() const { return xs_; }  // laser returns, body frame
-  std::span<const float> points_y() const { return ys_; }
+  std::span<const float> points_x() const { return std::span(xs_).first(spec_.laser.beams); }  // laser returns, body frame
+  std::span<const float> points_y() const { return std::span(ys_).first(spec_.laser.beams); }
   const PathProjection& projection() const { return projection_; }
   // How fast each sector's nearest laser return closed in between the last
   // two scans [m/s], positive = closer, with the AGV's own motion (the pose
@@ -68,15 +68,27 @@ class StateBuilder {
 
  private:
   void scan_to_points(std::span<const float> ranges, std::span<float> sector_min);
+  std::vector<float> reference_reach() const;
+  void find_point_runs();
+  ZoneFreeLengths reference_free_lengths(int tentacle) const;
   void collect_near_edges(const GlobalPath& path, const Pose2& pose);
 
   StateSpec spec_;
   std::vector<double> curvatures_;          // of the reference tentacles (eq. 2), computed once
+  // Per reference tentacle and sector: how far from the scanner D_b reaches
+  // along the sector's beams [m] (-inf: not at all), so that the zones' point
+  // pass skips sectors whose nearest return is farther (most, in an aisle).
+  std::vector<float> reference_reach_;
+  // Per reference tentacle, the parts of the last scan the point pass looks
+  // at (at most runs_per_tentacle_ each) and how many there are.
+  std::vector<PointRun> point_runs_;
+  std::vector<int> point_run_count_;
+  int runs_per_tentacle_ = 0;
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
   std::vector<int> sector_of_beam_;         // that sector, per beam
   std::vector<double> sector_angle_;        // each sector's centre beam direction
-  std::vector<float> xs_, ys_;
+  std::vector<float> xs_, ys_;             // NaN-padded to whole vectors of 8
   std::vector<Segment> near_edges_;         // body frame, within a zone's reach
   std::vector<Segment> lane_edges_;         // body frame, within the laser's range
   std::vector<SectorWedge> wedges_;         // each sector's field of view

@@ -19,6 +19,8 @@ inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 inline double norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 inline double norm2(Vec2 a) { return a.x * a.x + a.y * a.y; }
 inline Vec2 left_normal(Vec2 a) { return {-a.y, a.x}; }
+// The unit vector at `angle` counter-clockwise from +x.
+inline Vec2 direction(double angle) { return {std::cos(angle), std::sin(angle)}; }
 
 struct Pose2 {
   double x = 0.0;

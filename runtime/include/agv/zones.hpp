@@ -8,6 +8,7 @@
 // band swept over [0, s] first touches an obstacle, an edge or a scan point.
 // The result is exact (no sampling) and lies in [0, length]; a value equal to
 // `length` means the zone is clear.
+#include <cstddef>
 #include <span>
 
 #include "agv/geometry.hpp"
@@ -43,6 +44,25 @@ struct ZoneFreeLengths {
 };
 ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
                              std::span<const Segment> edges = {});
+
+// A run [first, end) of a point cloud's indices.
+struct PointRun {
+  std::size_t first = 0, end = 0;
+};
+
+// The same over the listed runs of the cloud only: for a caller that has
+// shown the other points lie beyond both zones' reach (StateBuilder skips
+// the sectors whose nearest return is farther than farthest_along_ray on
+// each of their beams).
+ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                             std::span<const PointRun> runs, std::span<const Segment> edges);
+
+// How far along the ray origin + t * direction (t >= 0, |direction| = 1, body
+// frame) the band of the tentacle with `curvature` reaches: the largest t
+// whose point lies in the band (its piece of annulus, or its rectangle when
+// straight), -inf when the ray misses it. A return farther along its beam
+// than this lies in neither zone (D_s is inside D_b).
+double farthest_along_ray(double curvature, const Band& band, Vec2 origin, Vec2 direction);
 
 inline bool hits(double free, const Band& band) { return free < band.length; }
 
