@@ -47,6 +47,8 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
     sector_of_beam_[i] = spec_.sector_of(i);
     ++sector_beams_[sector_of_beam_[i]];
   }
+  sector_first_.assign(static_cast<std::size_t>(sectors) + 1, 0);
+  for (int k = 0; k < sectors; ++k) sector_first_[k + 1] = sector_first_[k] + sector_beams_[k];
   reference_reach_ = reference_reach();
   runs_per_tentacle_ = (spec_.sectors + 1) / 2;
   point_runs_.resize(curvatures_.size() * runs_per_tentacle_);
@@ -198,17 +200,21 @@ void StateBuilder::update_closing(const Observation& obs, double dt) {
     const float ux = tx + c * px[i] - s * py[i], uy = ty + s * px[i] + c * py[i];  // NaN: no return
     const float along = ux * bc[i] + uy * bs[i], across = bc[i] * uy - bs[i] * ux;
     const bool ahead = along > 0.0f;
-    const float offset = ahead ? std::clamp(across / along * per_beam, -float(n), float(n)) : 0.0f;
+    // Clamped by value: std::clamp's references made the compiler gather.
+    const float raw = across / along * per_beam, limit = static_cast<float>(n);
+    const float offset = ahead ? (raw < -limit ? -limit : (raw > limit ? limit : raw)) : 0.0f;
     const int j = i + static_cast<int>(std::round(offset));
     beam[i] = (ahead & (j >= 0) & (j < n)) ? j : -1;
     dist2[i] = ux * ux + uy * uy;
   }
   // The nearest per sector (compared squared: the root is monotone).
   std::fill(predicted_.begin(), predicted_.end(), std::numeric_limits<float>::infinity());
+  float* predicted = predicted_.data();
+  const int* sector_of = sector_of_beam_.data();
   for (int i = 0; i < n; ++i) {
     if (beam[i] < 0) continue;
-    float& p = predicted_[sector_of_beam_[beam[i]]];
-    p = std::min(p, dist2[i]);
+    float& p = predicted[sector_of[beam[i]]];
+    p = p < dist2[i] ? p : dist2[i];
   }
   for (float& p : predicted_) p = std::sqrt(p);
   const float far = static_cast<float>(0.999 * laser.range_max), inv_dt = static_cast<float>(1.0 / dt);
@@ -244,20 +250,17 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
 // nothing, and the point pass then has no scalar tail).
 void StateBuilder::find_point_runs() {
   const int sectors = spec_.sectors;
-  auto whole_vectors = [&](std::size_t first, std::size_t end) { return std::min(first + (end - first + 7) / 8 * 8, xs_.size()); };
+  const std::size_t size = xs_.size();
+  auto whole_vectors = [size](std::size_t first, std::size_t end) { return std::min(first + (end - first + 7) / 8 * 8, size); };
   for (std::size_t t = 0; t < curvatures_.size(); ++t) {
     const float* reach = reference_reach_.data() + t * sectors;
     PointRun* runs = point_runs_.data() + t * runs_per_tentacle_;
     int count = 0;
-    for (int k = 0, first = 0; k < sectors;) {
-      const int start = first;
-      while (k < sectors && laser_min_[k] <= reach[k]) first += sector_beams_[k++];
-      if (first > start) {
-        const std::size_t run = static_cast<std::size_t>(start), end = static_cast<std::size_t>(first);
-        if (count > 0 && runs[count - 1].end >= run) runs[count - 1].end = whole_vectors(runs[count - 1].first, end);
-        else runs[count++] = {run, whole_vectors(run, end)};
-      }
-      if (k < sectors) first += sector_beams_[k++];
+    for (int k = 0; k < sectors; ++k) {
+      if (!(laser_min_[k] <= reach[k])) continue;
+      const std::size_t first = sector_first_[k], end = sector_first_[k + 1];
+      if (count > 0 && runs[count - 1].end >= first) runs[count - 1].end = whole_vectors(runs[count - 1].first, end);
+      else runs[count++] = {first, whole_vectors(first, end)};
     }
     point_run_count_[t] = count;
   }

@@ -87,6 +87,7 @@ class StateBuilder {
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
   std::vector<int> sector_of_beam_;         // that sector, per beam
+  std::vector<std::size_t> sector_first_;   // each sector's first beam, and the beam count last
   std::vector<double> sector_angle_;        // each sector's centre beam direction
   std::vector<float> xs_, ys_;             // NaN-padded to whole vectors of 8
   std::vector<Segment> near_edges_;         // body frame, within a zone's reach
