@@ -118,8 +118,11 @@ double segment_arc_key(const ArcBand& arc, const Segment& s) {
   const double far2 = std::max(norm2(s.a - arc.center), norm2(s.b - arc.center));
   if (far2 < arc.inner * arc.inner || distance_to_segment(arc.center, s) > arc.outer) return none;
   // The band's rear cross-section (x = 0) touching the segment means contact now.
+  // (Its bounding box first: most wall pieces lie wholly ahead or behind.)
   const Segment rear{{0.0, arc.radius - arc.outer}, {0.0, arc.radius - arc.inner}};
-  if (clip_segment_to_box(s.a, s.b, Box{0.0, 0.0, rear.a.y, rear.b.y})) return 0.0;
+  const bool spans_rear = std::min(s.a.x, s.b.x) <= 0.0 && std::max(s.a.x, s.b.x) >= 0.0 &&
+                          std::max(s.a.y, s.b.y) >= rear.a.y && std::min(s.a.y, s.b.y) <= rear.b.y;
+  if (spans_rear && clip_segment_to_box(s.a, s.b, Box{0.0, 0.0, rear.a.y, rear.b.y})) return 0.0;
   // Seen from C the polar angle is monotone along a line, so the first angle of
   // segment n annulus is at an endpoint inside the annulus or a crossing of
   // the inner or outer circle. Candidates are compared by pseudo-angle.
