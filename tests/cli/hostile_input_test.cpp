@@ -131,6 +131,8 @@ TEST(HostileScenario, EveryBadScenarioIsOneClearLineAndExitTwo) {
       {ok + "start: {x: 0.5, y: 0}\nobstacles:\n  - {x: 5, y: 0, r: 0.3, colour: red}\n", "key 'obstacles[0].colour': unknown key"},
       {ok + "start: {x: 0.5, y: 0}\npath: [[0, 0], [5, 0]]\n", "key 'path': given twice"},
       {"\x01\x02\x03 not yaml: [", "scenario"},
+      {ok + "start: {x: 0.5, y: 0}\nobstacles:\n  - {x: 5, y: 0.5, r: 0.3}\nagvs:\n  - {start: {x: 5.2, y: 0.3, theta: 3.14159265}, path: [[5.2, 0.3], [0, 0.3]]}\n",
+       "agvs[0] starts overlapping obstacle 0"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string file = write(d / numbered("s", i, ".yaml"), cases[i].first);

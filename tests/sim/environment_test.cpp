@@ -189,6 +189,32 @@ TEST(Environment, RejectsBrokenScenarios) {
   EXPECT_EQ(env->pose().x, 0.0);
 }
 
+TEST(Environment, RefusesOtherAgvsThatStartInsideSomething) {
+  auto with_agv_at = [](Pose2 start) {
+    Scenario s = straight_aisle();
+    s.obstacles = {{{4.0, 0.6}, 0.3, {}}};
+    AgvSpec clear;
+    clear.start = {8.0, -0.4, M_PI};
+    clear.path = {Vec2{8.0, -0.4}, Vec2{0.0, -0.4}};
+    AgvSpec other = clear;
+    other.start = start;
+    other.path = {start.position(), Vec2{0.0, start.y}};
+    s.agvs = {clear, other};
+    return Environment::create(s, {});
+  };
+  EXPECT_TRUE(with_agv_at({6.0, -0.4, M_PI}).ok());
+  const auto in_obstacle = with_agv_at({4.2, 0.4, M_PI});
+  ASSERT_FALSE(in_obstacle.ok());
+  EXPECT_EQ(in_obstacle.status().message(), "agvs[1] starts overlapping obstacle 0");
+  const auto on_the_ego = with_agv_at({0.3, 0.1, M_PI});
+  ASSERT_FALSE(on_the_ego.ok());
+  EXPECT_EQ(on_the_ego.status().message(), "agvs[1] starts overlapping the AGV's start pose");
+  const auto on_another = with_agv_at({8.3, -0.3, M_PI});
+  ASSERT_FALSE(on_another.ok());
+  EXPECT_EQ(on_another.status().message(), "agvs[1] starts overlapping agvs[0]");
+  EXPECT_FALSE(with_agv_at({NAN, 0.0, 0.0}).ok());
+}
+
 TEST(Environment, SeededEpisodesRepeatExactly) {
   RandomScenarioConfig rc;
   rc.moving_probability = 0.5;

@@ -77,6 +77,22 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
   for (std::size_t i = 0; i < env.wall_count_; ++i)
     if (overlaps(cfg.body, env.pose_, env.segments_[i]))
       return Status{StatusCode::invalid_argument, env.map_ ? "the start pose touches a wall of the map" : "the start pose touches an aisle edge"};
+  // The other AGVs must start clear as well: one inside an obstacle or
+  // another AGV would stand halted from its first step, a contact nobody made.
+  for (std::size_t i = 0; i < env.agvs_.size(); ++i) {
+    const Pose2& p = env.agvs_[i].pose;
+    const std::string agv = "agvs[" + std::to_string(i) + "]";
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta))
+      return Status{StatusCode::invalid_argument, agv + ": start pose is not finite"};
+    for (std::size_t k = 0; k < env.circles_.size(); ++k)
+      if (overlaps(cfg.body, p, env.circles_[k]))
+        return Status{StatusCode::invalid_argument, agv + " starts overlapping obstacle " + std::to_string(k)};
+    if (overlaps(cfg.body, p, cfg.body, env.pose_))
+      return Status{StatusCode::invalid_argument, agv + " starts overlapping the AGV's start pose"};
+    for (std::size_t j = 0; j < i; ++j)
+      if (overlaps(cfg.body, p, cfg.body, env.agvs_[j].pose))
+        return Status{StatusCode::invalid_argument, agv + " starts overlapping agvs[" + std::to_string(j) + "]"};
+  }
   return env;
 }
 

@@ -254,6 +254,7 @@ Result<Scenario> load_scenario(const std::string& path) {
   auto text = files::read_small_file(path, kMaxScenarioBytes);
   if (!text.ok()) return Status{text.status().code(), "scenario: " + text.status().message()};
   auto sc = parse_scenario(*text, path);
+  if (sc.ok() && sc->name == Scenario{}.name) sc->name = path;  // what later messages about the scene call it
   if (!sc.ok() || sc->map_file.empty()) return sc;
   namespace fs = std::filesystem;
   const fs::path map_path = fs::path(sc->map_file).is_absolute() ? fs::path(sc->map_file) : fs::path(path).parent_path() / sc->map_file;
