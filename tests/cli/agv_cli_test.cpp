@@ -230,14 +230,15 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
   std::string header;
   std::getline(in, header);
   ASSERT_EQ(header, "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
-                    "agents_driven,agents_arrived");
+                    "agents_driven,agents_arrived,agents_at_fault");
   std::map<std::string, int> successes, rows;
   std::vector<std::vector<std::string>> lines;
   for (std::string line; std::getline(in, line);) {
     const auto f = csv_fields(line);
-    ASSERT_EQ(f.size(), 15u) << line;
+    ASSERT_EQ(f.size(), 16u) << line;
     EXPECT_EQ(f[13], "1") << "random-dynamic has one AGV that drives itself: " << line;
     EXPECT_LE(std::stoi(f[14]), 1) << line;
+    EXPECT_LE(std::stoi(f[15]), 1) << line;
     EXPECT_EQ(f[0], "random-dynamic");
     EXPECT_EQ(f[2], std::to_string(rows[f[1]]++)) << "episodes in scenario order: " << line;
     EXPECT_TRUE(f[4] == "success" || f[4] == "collision" || f[4] == "edge" || f[4] == "timeout") << line;

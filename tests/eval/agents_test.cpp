@@ -56,10 +56,23 @@ TEST(Agents, EveryContactOfAnotherAgvIsRecorded) {
       ASSERT_EQ(env->agent_contacts().size(), 1u) << "driving through the pallet is one contact, not one per step";
       EXPECT_EQ(env->agent_contacts()[0].kind, sim::Contact::Kind::obstacle);
       EXPECT_EQ(env->agent_contacts()[0].index, 0);
+      EXPECT_TRUE(env->agent_contacts()[0].at_fault) << "it drove into a pallet";
     } else {
       EXPECT_TRUE(env->agent_contacts().empty()) << "the tentacle rule drives round the pallet or stops";
     }
   }
+}
+
+// A cart that does not yield drives into an AGV parked at its path end: the
+// contact is recorded, as the AGV's doing only when it moved towards it.
+TEST(Agents, AnotherAgvHitWhileStandingIsNotAtFault) {
+  auto env = scene("obstacles:\n  - {x: 12, y: 0, r: 0.3, vx: -0.5}\n"
+                   "agvs:\n  - {start: {x: 9, y: 0, theta: 0}, path: [[9, 0], [9.2, 0]], speed: 0.5, planner: tentacle-rule}\n");
+  ASSERT_TRUE(env.ok()) << env.status().to_string();
+  for (int i = 0; i < 120 && env->outcome() == sim::Outcome::running; ++i) env->step(0.0, 0.0);
+  ASSERT_EQ(env->agent_contacts().size(), 1u);
+  EXPECT_EQ(env->agent_contacts()[0].kind, sim::Contact::Kind::obstacle);
+  EXPECT_FALSE(env->agent_contacts()[0].at_fault) << "it stood parked when the cart came";
 }
 
 // Once the ego has succeeded it leaves the aisle: an AGV coming the other way

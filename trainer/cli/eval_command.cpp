@@ -58,13 +58,14 @@ nlohmann::json summary_json(const eval::EvalSummary& s) {
           {"decision_p99_us", s.decision_p99_us},
           {"agents_arrival_rate", json_number(s.agents_arrival_rate)},
           {"agents_contact_rate", json_number(s.agents_contact_rate)},
+          {"agents_at_fault_contact_rate", json_number(s.agents_at_fault_contact_rate)},
           {"fleet_arrival_rate", json_number(s.fleet_arrival_rate)}};
 }
 
 const char* kColumns[] = {"success_rate", "collision_rate", "static_collision_rate", "at_fault_collision_rate", "edge_rate", "timeout_rate", "mean_time_to_completion_s",
                           "mean_path_length_ratio", "mean_max_lateral_m", "mean_rms_lateral_m", "mean_min_clearance_m",
                           "mean_curvature_change", "mean_rms_jerk", "mean_return_distance_m", "decision_p50_us", "decision_p99_us",
-                          "agents_arrival_rate", "agents_contact_rate"};
+                          "agents_arrival_rate", "agents_contact_rate", "agents_at_fault_contact_rate"};
 
 // A text field of a CSV row, quoted (RFC 4180) when it holds a comma, a quote
 // or a line break: a suite may be a map's file name.
@@ -81,14 +82,14 @@ std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenar
                          const std::vector<std::pair<std::string, std::vector<eval::EpisodeMetrics>>>& per_planner) {
   std::ostringstream csv;
   csv << "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
-         "agents_driven,agents_arrived\n";
+         "agents_driven,agents_arrived,agents_at_fault\n";
   for (const auto& [planner, episodes] : per_planner)
     for (std::size_t i = 0; i < episodes.size(); ++i) {
       const eval::EpisodeMetrics& e = episodes[i];
       csv << csv_text(suite) << "," << planner << "," << i << "," << csv_text(scenarios[i].name) << "," << sim::to_string(e.outcome) << ","
           << csv_text(e.contact_with) << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
           << e.rms_lateral << "," << csv_text(e.nearest_at_end) << "," << json_number(e.gap_at_end) << "," << e.agents_driven << ","
-          << e.agents_arrived << "\n";
+          << e.agents_arrived << "," << e.agents_at_fault << "\n";
     }
   return csv.str();
 }
@@ -112,8 +113,8 @@ std::string decisions_csv(const std::string& planner, const eval::EpisodeRecord&
 
 void print_markdown(const std::string& suite, const std::vector<std::pair<std::string, nlohmann::json>>& rows) {
   std::printf("suite %s, %d episodes per planner\n\n", suite.c_str(), rows.empty() ? 0 : rows[0].second["episodes"].get<int>());
-  std::printf("| planner | success | collision | of which static | of which at fault | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us | others arrived | others touched |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| planner | success | collision | of which static | of which at fault | edge | timeout | time s | path ratio | max lat m | RMS lat m | min clear m | sum dk | jerk | return m | p50 us | p99 us | others arrived | others touched | of which they caused |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [name, j] : rows) {
     std::printf("| %s |", name.c_str());
     for (const char* c : kColumns) {

@@ -71,14 +71,18 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
     rec.fleet_run = true;
     while (env.step_fleet()) record_frame();
   }
-  std::vector<bool> touched(env.other_agvs().size(), false);
-  for (const sim::AgentContact& c : env.agent_contacts()) touched[static_cast<std::size_t>(c.agv)] = true;
+  std::vector<bool> touched(env.other_agvs().size(), false), caused(env.other_agvs().size(), false);
+  for (const sim::AgentContact& c : env.agent_contacts()) {
+    touched[static_cast<std::size_t>(c.agv)] = true;
+    if (c.at_fault) caused[static_cast<std::size_t>(c.agv)] = true;
+  }
   for (std::size_t i = 0; i < env.other_agvs().size(); ++i) {
     const sim::OtherAgv& a = env.other_agvs()[i];
     if (!a.driver) continue;
     ++rec.agents_driven;
     rec.agents_arrived += a.arrived;
     rec.agents_with_contact += touched[i];
+    rec.agents_at_fault += caused[i];
   }
   return rec;
 }

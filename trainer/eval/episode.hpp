@@ -44,9 +44,10 @@ struct EpisodeRecord {
   std::vector<SceneFrame> frames;  // with record_frames: the start, then one per step
   std::vector<FreeView> free_views;  // with record_free_views: one per decision
   // The other AGVs that drive themselves (not blind): how many, how many
-  // reached their path end, how many touched anything (by the end of the
-  // fleet's run where there was one).
-  int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;
+  // reached their path end, how many touched anything, and how many of those
+  // caused a contact (sim::AgentContact::at_fault), by the end of the fleet's
+  // run where there was one.
+  int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0, agents_at_fault = 0;
   bool fleet_run = false;  // with EpisodeOptions::fleet
 };
 

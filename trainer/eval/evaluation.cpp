@@ -53,6 +53,7 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
   if (rec.contact) m.contact_with = (m.static_collision || rec.contact->kind != sim::Contact::Kind::obstacle ? "" : "moving ") + rec.contact->with;
   m.at_fault_collision = rec.outcome == sim::Outcome::collision && rec.contact && rec.contact->ego_at_fault;
   m.agents_driven = rec.agents_driven, m.agents_arrived = rec.agents_arrived, m.agents_with_contact = rec.agents_with_contact;
+  m.agents_at_fault = rec.agents_at_fault;
   m.fleet_run = rec.fleet_run;
   double jerk2 = 0.0;
   for (std::size_t i = 1; i < rec.commands.size(); ++i) {
@@ -140,9 +141,14 @@ EvalSummary summarize(const std::vector<EpisodeMetrics>& episodes, std::vector<d
   for (const EpisodeMetrics& e : episodes)
     if (e.outcome == sim::Outcome::success) ok.push_back(e);
   s.mean_path_ratio = finite_mean(ok, &EpisodeMetrics::path_ratio);
-  int driven = 0, arrived = 0, touched = 0;
-  for (const EpisodeMetrics& e : episodes) driven += e.agents_driven, arrived += e.agents_arrived, touched += e.agents_with_contact;
-  if (driven > 0) s.agents_arrival_rate = static_cast<double>(arrived) / driven, s.agents_contact_rate = static_cast<double>(touched) / driven;
+  int driven = 0, arrived = 0, touched = 0, caused = 0;
+  for (const EpisodeMetrics& e : episodes)
+    driven += e.agents_driven, arrived += e.agents_arrived, touched += e.agents_with_contact, caused += e.agents_at_fault;
+  if (driven > 0) {
+    s.agents_arrival_rate = static_cast<double>(arrived) / driven;
+    s.agents_contact_rate = static_cast<double>(touched) / driven;
+    s.agents_at_fault_contact_rate = static_cast<double>(caused) / driven;
+  }
   int fleet = 0, fleet_arrived = 0;
   for (const EpisodeMetrics& e : episodes)
     if (e.fleet_run && e.agents_driven > 0) fleet += 1 + e.agents_driven, fleet_arrived += (e.outcome == sim::Outcome::success) + e.agents_arrived;

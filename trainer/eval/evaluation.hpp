@@ -42,6 +42,7 @@ struct EpisodeMetrics {
   bool at_fault_collision = false;  // a collision the ego caused (not hit while standing or moving away)
   double reward = 0.0;
   int agents_driven = 0, agents_arrived = 0, agents_with_contact = 0;  // the other AGVs that drive themselves
+  int agents_at_fault = 0;  // of those with a contact, the AGVs that caused one
   bool fleet_run = false;  // run with EpisodeOptions::fleet (the others ran on if the ego succeeded)
   std::string contact_with;  // what the ego touched first ("obstacle 2", "moving obstacle 1", "agv 0", "edge", "wall"), or empty
   // What was nearest the ego when the episode ended, and how far (centre to
@@ -64,9 +65,10 @@ struct EvalSummary {
   double mean_time_s = NAN, mean_path_ratio = NAN, mean_curvature_change = 0, mean_rms_jerk = 0, mean_return_distance = NAN;
   double decision_p50_us = 0, decision_p99_us = 0;
   // Over the other AGVs that drive themselves (NaN when there are none): the
-  // share that reached its path end by the end of the episode, and the share
-  // that touched anything.
-  double agents_arrival_rate = NAN, agents_contact_rate = NAN;
+  // share that reached its path end by the end of the episode, the share
+  // that touched anything, and the share that caused a contact (drove into
+  // something; the rest were hit standing by movers that do not yield).
+  double agents_arrival_rate = NAN, agents_contact_rate = NAN, agents_at_fault_contact_rate = NAN;
   // With the fleet's run, over the episodes with AGVs that drive themselves:
   // of all those AGVs and the ego, the share that reached its target (the
   // ego: success; the others: their path end); NaN without.

@@ -131,6 +131,7 @@ void Environment::move_others() {
   }
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     OtherAgv& a = agvs_[i];
+    a.before = a.pose.position();
     if (a.driver) {
       if (a.arrived || a.path.project(a.pose.position()).s >= a.path.length() - kArrivalTolerance) {
         a.arrived = true, a.speed_now = 0.0;
@@ -198,22 +199,31 @@ bool Environment::rear_field_blocked(int agv, double distance) const {
 }
 
 void Environment::record_agent_contacts() {
-  auto record = [&](std::size_t i, Contact::Kind kind, int index) {
-    agent_contacts_.push_back({static_cast<int>(i), kind, index, steps_, agvs_[i].pose.position()});
-    if (agvs_[i].driver) agvs_[i].halted = true;
+  struct Hit {
+    Contact::Kind kind;
+    int index;
+    bool at_fault;
   };
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     OtherAgv& a = agvs_[i];
     if (a.halted || !present(a)) continue;
-    std::optional<std::pair<Contact::Kind, int>> hit;
+    // The ego's rule of attribution (step()), with this AGV's last step.
+    const Vec2 moved = a.pose.position() - a.before;
+    auto at_fault = [&](Vec2 other) { return a.speed_now != 0.0 && dot(moved, other - a.before) > 0.0; };
+    std::optional<Hit> hit;
     for (std::size_t k = 0; k < circles_.size() && !hit; ++k)
-      if (overlaps(cfg_.body, a.pose, circles_[k])) hit.emplace(Contact::Kind::obstacle, static_cast<int>(k));
+      if (overlaps(cfg_.body, a.pose, circles_[k]))
+        hit = Hit{Contact::Kind::obstacle, static_cast<int>(k), !obstacles_[k].motion.moves() || at_fault(circles_[k].center)};
     for (std::size_t j = 0; j < agvs_.size() && !hit; ++j)
-      if (j != i && present(agvs_[j]) && overlaps(cfg_.body, a.pose, cfg_.body, agvs_[j].pose)) hit.emplace(Contact::Kind::agv, static_cast<int>(j));
+      if (j != i && present(agvs_[j]) && overlaps(cfg_.body, a.pose, cfg_.body, agvs_[j].pose))
+        hit = Hit{Contact::Kind::agv, static_cast<int>(j), at_fault(agvs_[j].pose.position())};
     std::vector<Segment> walls;
     for (const Segment& w : walls_near(a.pose.position(), cfg_.body.length, walls))
-      if (!hit && overlaps(cfg_.body, a.pose, w)) hit.emplace(map_ ? Contact::Kind::wall : Contact::Kind::edge, -1);
-    if (hit && !a.touching) record(i, hit->first, hit->second);
+      if (!hit && overlaps(cfg_.body, a.pose, w)) hit = Hit{map_ ? Contact::Kind::wall : Contact::Kind::edge, -1, true};
+    if (hit && !a.touching) {
+      agent_contacts_.push_back({static_cast<int>(i), hit->kind, hit->index, steps_, a.pose.position(), hit->at_fault});
+      if (a.driver) a.halted = true;
+    }
     a.touching = hit.has_value();
   }
 }

@@ -78,6 +78,7 @@ struct OtherAgv {
   double speed;                          // its cruise speed
   std::shared_ptr<AgentDriver> driver;   // null: blind
   double speed_now = 0.0;                // what it drove in the last step
+  Vec2 before{};                         // where it was before the last step
   bool halted = false;                   // a driven AGV stops for good after a contact
   bool touching = false;                 // in contact with something now (contacts are recorded as they begin)
   bool arrived = false;                  // a driven AGV within kArrivalTolerance of its path end: it parks there
@@ -92,6 +93,10 @@ struct AgentContact {
   int index = -1;
   int step = 0;
   Vec2 at;
+  // It caused the contact: it was moving towards what it met (as the ego's
+  // Contact::ego_at_fault; static obstacles, edges and walls never move).
+  // Not: standing, or moving away, it was hit by a mover that does not yield.
+  bool at_fault = true;
 };
 
 class Environment {
