@@ -65,10 +65,14 @@ std::vector<float> StateBuilder::reference_reach() const {
   const LaserConfig& laser = spec_.laser;
   const int sectors = spec_.sectors;
   std::vector<float> reach(curvatures_.size() * static_cast<std::size_t>(sectors), -std::numeric_limits<float>::infinity());
+  // The returns are worked out in float, each within a micrometre or so of its
+  // beam's exact ray: the band grown by a millimetre on each side holds every
+  // return the pass could count, and a millimetre more along the ray covers
+  // the nearest return's own rounding.
+  const Band grown{spec_.zones.warning.width + 2e-3, spec_.zones.warning.length + 2e-3};
   for (std::size_t t = 0; t < curvatures_.size(); ++t) {
     for (int i = 0; i < laser.beams; ++i) {
-      const double d = farthest_along_ray(curvatures_[t], spec_.zones.warning, laser.mount, direction(laser.mount_yaw + laser.angle(i)));
-      // A millimetre more: the returns are worked out in float.
+      const double d = farthest_along_ray(curvatures_[t], grown, laser.mount, direction(laser.mount_yaw + laser.angle(i)));
       float& r = reach[t * sectors + sector_of_beam_[i]];
       r = std::max(r, static_cast<float>(d + 1e-3));
     }
@@ -100,7 +104,7 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
   const int n = laser.beams;
 #pragma omp simd
   for (int i = 0; i < n; ++i) {
-    const float range = limits.unknown(r[i]) | limits.no_return(r[i]) ? nan : r[i];
+    const float range = (limits.unknown(r[i]) | limits.no_return(r[i])) ? nan : r[i];
     xs[i] = mx + range * bc[i];
     ys[i] = my + range * bs[i];
   }
@@ -114,7 +118,7 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
     for (int i = first; i < end; ++i) {
       const bool invalid = limits.unknown(r[i]);
       unknown += invalid;
-      const float normalized = invalid | limits.no_return(r[i]) ? 1.0f : r[i] * inv_max;
+      const float normalized = (invalid | limits.no_return(r[i])) ? 1.0f : r[i] * inv_max;
       m = m < normalized ? m : normalized;
     }
     // An isolated invalid beam is dropped; a blind sector's are obstacles at range_min.
