@@ -7,6 +7,17 @@
 #include "sim/kinematics.hpp"
 
 namespace agv::sim {
+namespace {
+
+// Attribution of a contact to a mover that went from `before` to `after` at
+// `speed` this step: it caused it when it moved towards what it met; standing
+// still, or moving away, it was hit (edges and static obstacles never move,
+// so touching one is always the mover's doing: callers check that first).
+bool moved_towards(Vec2 before, Vec2 after, double speed, Vec2 other) {
+  return speed != 0.0 && dot(after - before, other - before) > 0.0;
+}
+
+}  // namespace
 
 StateSpec state_spec_for(const EnvConfig& cfg) {
   StateSpec spec;
@@ -207,9 +218,7 @@ void Environment::record_agent_contacts() {
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     OtherAgv& a = agvs_[i];
     if (a.halted || !present(a)) continue;
-    // The ego's rule of attribution (step()), with this AGV's last step.
-    const Vec2 moved = a.pose.position() - a.before;
-    auto at_fault = [&](Vec2 other) { return a.speed_now != 0.0 && dot(moved, other - a.before) > 0.0; };
+    auto at_fault = [&](Vec2 other) { return moved_towards(a.before, a.pose.position(), a.speed_now, other); };
     std::optional<Hit> hit;
     for (std::size_t k = 0; k < circles_.size() && !hit; ++k)
       if (overlaps(cfg_.body, a.pose, circles_[k]))
@@ -296,10 +305,7 @@ StepResult Environment::step(double curvature, double speed) {
   r.reward.tangent = w.w_tangent * (p1.s - p0.s) / full_step;
   r.reward.normal = -w.w_normal * (std::abs(p1.lateral) - std::abs(p0.lateral)) / full_step;
 
-  // Attribution: standing still, or moving away from what it met, the ego
-  // was hit; otherwise it hit (edges and static obstacles never move).
-  const Vec2 moved = pose_.position() - before.position();
-  auto at_fault = [&](Vec2 other) { return speed != 0.0 && dot(moved, other - before.position()) > 0.0; };
+  auto at_fault = [&](Vec2 other) { return moved_towards(before.position(), pose_.position(), speed, other); };
   auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with, bool fault) {
     outcome_ = o;
     contact_ = Contact{kind, index, std::move(with), pose_.position(), fault};
