@@ -88,7 +88,7 @@ agv_folder(agv_policies policies
 agv_folder(agv_eval eval
   SOURCES eval/episode.cpp eval/evaluation.cpp eval/suites.cpp eval/agent_drivers.cpp
   PUBLIC agv_sim agv_policies agv_runtime
-  PRIVATE agv_files)
+  PRIVATE agv_files Threads::Threads)
 
 # Writing ONNX models (the trainer's export; also used by tests and benchmarks),
 # and reading ONNX tensor files (agv onnx run, conformance tests).

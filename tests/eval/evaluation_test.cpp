@@ -96,6 +96,62 @@ TEST(Baselines, ApfAndTentacleRuleDriveThePaperScenarios) {
   EXPECT_FALSE(planner_factory("teleport", nullptr).ok());
 }
 
+TEST(Evaluate, ScenariosOnSeveralThreadsGiveTheSerialResults) {
+  // Reactive other AGVs (the tentacle rule and the shipped model), people
+  // crossing, the fleet's run: every episode alone in its thread.
+  auto scenarios = make_suite("random-dynamic", 12, 3);
+  ASSERT_TRUE(scenarios.ok());
+  auto rule = planner_factory("tentacle-rule", nullptr);
+  ASSERT_TRUE(rule.ok());
+  const EpisodeOptions opts{.fleet = true};
+  std::vector<EpisodeRecord> serial_records, parallel_records;
+  auto serial = evaluate(*rule, *scenarios, {}, &serial_records, opts, 1);
+  auto parallel = evaluate(*rule, *scenarios, {}, &parallel_records, opts, 3);
+  ASSERT_TRUE(serial.ok() && parallel.ok());
+  ASSERT_EQ(parallel->per_episode.size(), scenarios->size());
+  ASSERT_EQ(parallel_records.size(), scenarios->size());
+  int moved_others = 0;
+  for (std::size_t i = 0; i < scenarios->size(); ++i) {
+    const EpisodeMetrics &a = serial->per_episode[i], &b = parallel->per_episode[i];
+    EXPECT_EQ(a.outcome, b.outcome) << i;
+    EXPECT_EQ(a.steps, b.steps) << i;
+    EXPECT_EQ(a.reward, b.reward) << i;
+    EXPECT_EQ(a.contact_with, b.contact_with) << i;
+    EXPECT_EQ(a.agents_arrived, b.agents_arrived) << i;
+    const auto &ta = serial_records[i].trajectory, &tb = parallel_records[i].trajectory;
+    ASSERT_EQ(ta.size(), tb.size()) << i;
+    EXPECT_EQ(ta.back().x, tb.back().x) << i;
+    EXPECT_EQ(ta.back().y, tb.back().y) << i;
+    moved_others += a.agents_driven;
+  }
+  EXPECT_GT(moved_others, 0);  // the scenes had AGVs that drive themselves
+  EXPECT_EQ(serial->success_rate, parallel->success_rate);
+  EXPECT_EQ(serial->mean_rms_lateral, parallel->mean_rms_lateral);
+  EXPECT_EQ(serial->agents_contact_rate, parallel->agents_contact_rate);
+  EXPECT_EQ(serial->fleet_arrival_rate, parallel->fleet_arrival_rate);
+}
+
+TEST(Evaluate, AFailingScenarioIsReportedAsASerialRunReportsIt) {
+  auto scenarios = make_suite("random-static", 9, 1);
+  ASSERT_TRUE(scenarios.ok());
+  // Scenarios 4 and 6 cannot be created: another AGV starts on the ego.
+  for (std::size_t i : {4u, 6u}) {
+    sim::AgvSpec on_ego;
+    on_ego.start = (*scenarios)[i].start;
+    on_ego.path = {on_ego.start.position(), on_ego.start.position() + Vec2{3.0, 0.0}};
+    (*scenarios)[i].agvs = {on_ego};
+    (*scenarios)[i].name = "broken-" + std::to_string(i);
+  }
+  auto rule = planner_factory("tentacle-rule", nullptr);
+  ASSERT_TRUE(rule.ok());
+  for (int jobs : {1, 2, 4}) {
+    std::vector<EpisodeRecord> records;
+    auto r = evaluate(*rule, *scenarios, {}, &records, {}, jobs);
+    ASSERT_FALSE(r.ok()) << jobs;
+    EXPECT_EQ(r.status().message(), "broken-4: agvs[0] starts overlapping the AGV's start pose") << jobs;
+  }
+}
+
 TEST(Metrics, MeasureAStraightDriveExactly) {
   // Straight down the middle of an empty aisle: no deviation, path ratio 1,
   // no curvature change, the time the kinematics give.

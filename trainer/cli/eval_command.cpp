@@ -27,6 +27,7 @@ struct EvalArgs {
   std::string scenario, suite, map, planner = "drl", csv, episodes_csv, decisions_csv, png, video;
   int episodes = -1;
   int pick = -1;  // only this scenario of the suite
+  int jobs = 1;   // scenarios run at once
   std::uint64_t seed = 1;
   bool json = false, shield = false, straight = false, markdown = false, fleet = false;
 };
@@ -200,7 +201,8 @@ int run_eval(const EvalArgs& a) {
     std::vector<eval::EpisodeRecord> records;
     auto summary = eval::evaluate(*factory, scenarios, env_cfg, single ? &records : nullptr,
                                   {.fan_every = single ? 30 : 0, .record_frames = single && (!a.video.empty() || !a.png.empty()),
-                                   .record_free_views = !a.decisions_csv.empty(), .fleet = a.fleet});
+                                   .record_free_views = !a.decisions_csv.empty(), .fleet = a.fleet},
+                                  a.jobs);
     if (!summary.ok()) return fail(summary.status());
     if (!a.video.empty()) {
       const std::string title = scenarios[0].name + "  planner " + planners[i] + "  outcome " + sim::to_string(records[0].outcome);
@@ -281,6 +283,10 @@ Runner add_eval_command(CLI::App& app) {
   sub->add_option("--pick", args->pick, "Only scenario I of the suite (0-based, the episodes CSV's 'episode'): then --png and --video apply")
       ->check(CLI::Range(0, 999999));
   sub->add_option("--video", args->video, "With one scenario and one planner: write the episode as a video (.avi, MJPG, 10 frames per second)");
+  sub->add_option("--jobs", args->jobs,
+                  "Scenarios run at once on this many threads (default 1): every result equals a serial run's, "
+                  "but the decision times then share the cores")
+      ->check(CLI::Range(1, 256));
   sub->add_flag("--json", args->json, "Print JSON (one planner: its object; several: an object keyed by planner)");
   return [args] { return run_eval(*args); };
 }

@@ -1,8 +1,11 @@
 #include "eval/evaluation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <thread>
 
 #include "eval/agent_drivers.hpp"
 #include "policies/apf_policy.hpp"
@@ -193,25 +196,64 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
   return Status{StatusCode::invalid_argument, "unknown planner '" + name + "' (drl, drl+shield, tentacle-rule, apf, all)"};
 }
 
+namespace {
+
+// One scenario's episode with a fresh policy: what evaluate() keeps of it.
+struct ScenarioRun {
+  EpisodeMetrics metrics;
+  EpisodeRecord record;
+};
+
+Result<ScenarioRun> run_scenario(const PolicyFactory& make_policy, const sim::Scenario& sc, const sim::EnvConfig& env_cfg,
+                                 const std::shared_ptr<const CompiledModel>& shipped, const EpisodeOptions& opts) {
+  auto env = sim::Environment::create(sc, env_cfg);
+  if (!env.ok()) return Status{env.status().code(), sc.name + ": " + env.status().message()};
+  AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, sc, shipped, &make_policy));
+  auto policy = make_policy();
+  if (!policy.ok()) return policy.status();
+  const sim::Environment initial = *env;
+  StateBuilder builder(sim::state_spec_for(env_cfg));
+  ScenarioRun run;
+  run.record = run_episode(*env, **policy, builder, opts);
+  run.metrics = measure(initial, run.record);
+  note_nearest_at_end(*env, run.metrics);
+  return run;
+}
+
+}  // namespace
+
 Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios, const sim::EnvConfig& env_cfg,
-                             std::vector<EpisodeRecord>* records, const EpisodeOptions& opts) {
-  const StateSpec spec = sim::state_spec_for(env_cfg);
+                             std::vector<EpisodeRecord>* records, const EpisodeOptions& opts, int jobs) {
+  const std::shared_ptr<const CompiledModel> shipped = shipped_model_if_used(scenarios);
+  // Each thread takes the next scenario not yet taken; every episode runs
+  // alone with its own policy and environment, so the results are a serial
+  // run's whatever the thread count. After a failure no new scenario starts.
+  std::vector<std::optional<Result<ScenarioRun>>> runs(scenarios.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  const auto work = [&] {
+    while (!failed) {
+      const std::size_t i = next++;  // a scenario taken is run: those before a failure all finish
+      if (i >= scenarios.size()) return;
+      runs[i].emplace(run_scenario(make_policy, scenarios[i], env_cfg, shipped, opts));
+      if (!runs[i]->ok()) failed = true;
+    }
+  };
+  const std::size_t threads = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, std::max<std::size_t>(1, scenarios.size()));
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+  }
   std::vector<EpisodeMetrics> episodes;
   std::vector<double> decisions;
-  const std::shared_ptr<const CompiledModel> shipped = shipped_model_if_used(scenarios);
-  for (const sim::Scenario& sc : scenarios) {
-    auto env = sim::Environment::create(sc, env_cfg);
-    if (!env.ok()) return Status{env.status().code(), sc.name + ": " + env.status().message()};
-    AGV_RETURN_IF_ERROR(attach_agent_drivers(*env, sc, shipped, &make_policy));
-    auto policy = make_policy();
-    if (!policy.ok()) return policy.status();
-    const sim::Environment initial = *env;
-    StateBuilder builder(spec);
-    EpisodeRecord rec = run_episode(*env, **policy, builder, opts);
-    episodes.push_back(measure(initial, rec));
-    note_nearest_at_end(*env, episodes.back());
-    decisions.insert(decisions.end(), rec.decision_us.begin(), rec.decision_us.end());
-    if (records) records->push_back(std::move(rec));
+  for (std::optional<Result<ScenarioRun>>& run : runs) {
+    if (!run) break;  // not started: a failure comes before it
+    if (!run->ok()) return run->status();  // the first failure in scenario order
+    ScenarioRun& r = run->value();
+    episodes.push_back(r.metrics);
+    decisions.insert(decisions.end(), r.record.decision_us.begin(), r.record.decision_us.end());
+    if (records) records->push_back(std::move(r.record));
   }
   EvalSummary summary = summarize(episodes, std::move(decisions));
   summary.per_episode = std::move(episodes);

@@ -84,10 +84,15 @@ std::vector<std::string> planner_names();
 Result<PolicyFactory> planner_factory(const std::string& name, const std::shared_ptr<const CompiledModel>& model,
                                       const sim::EnvConfig& env_cfg = {});
 
-// Runs a fresh policy on each scenario; `records` (optional) receives each episode.
+// Runs a fresh policy on each scenario; `records` (optional) receives each
+// episode. `jobs` threads run scenarios at once: every episode runs alone
+// with its own policy and environment, so everything but the decision times
+// (which then share the cores) equals a serial run's, in scenario order. The
+// factory is called from those threads. A failure returns the first failing
+// scenario's status in scenario order.
 Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector<sim::Scenario>& scenarios,
                              const sim::EnvConfig& env_cfg = {}, std::vector<EpisodeRecord>* records = nullptr,
-                             const EpisodeOptions& opts = {});
+                             const EpisodeOptions& opts = {}, int jobs = 1);
 
 // The scenarios `agv eval --scenario random` uses: seeds from 2^40 up, a
 // range training never draws from (training seeds are below 2^32).
