@@ -8,9 +8,15 @@
 namespace agv::learn {
 namespace {
 
-// C = op(A) op(B) with OpenBLAS's single-precision GEMM (column-major, one
-// thread: the learner owns one core), resizing C. The batched products of the
-// learner are its hot path; OpenBLAS's AVX-512 kernels beat Eigen's here.
+// C = op(A) op(B), resizing C, or C += op(A) op(B) with `accumulate`, with
+// OpenBLAS's single-precision GEMM (column-major, one thread: the learner owns
+// one core). The batched products of the learner are its hot path; OpenBLAS's
+// kernels beat Eigen's here. C is zeroed here and the product always
+// accumulates (beta = 1): OpenBLAS's own beta = 0 pass measured slower than a
+// memset. A product with one row or an inner size of 1 (the critic's output
+// layer) goes to Eigen: it is a GEMV or an outer product, and OpenBLAS's
+// packing costs more than it saves there. Measured on the learner bench
+// (DDPG, 2x128, batch 256, one core, an AVX2 Zen 3): 555 -> 640 updates/s.
 //
 // Set up once: one thread, and freed memory kept in the process. A batch's
 // matrices (hundreds of KB each) are freed and allocated again every update;
@@ -18,7 +24,7 @@ namespace {
 // again, zeroed, on the next use: measured, over 40 % of an update's time
 // went to page faults, trimming and zeroing.
 template <typename MA, typename MB>
-void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c) {
+void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c, bool accumulate = false) {
   static const bool set_up = [] {
     openblas_set_num_threads(1);
     mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: 32 MiB
@@ -29,9 +35,20 @@ void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c) {
   const int m = static_cast<int>(ta ? a.cols() : a.rows());
   const int k = static_cast<int>(ta ? a.rows() : a.cols());
   const int n = static_cast<int>(tb ? b.rows() : b.cols());
-  c.resize(m, n);
+  if (m == 1 || k == 1) {  // a row vector or an outer product: Eigen's own kernels, no packing
+    if (!accumulate) c.setZero(m, n);
+    if (ta && tb) c.noalias() += a.transpose() * b.transpose();
+    else if (ta) c.noalias() += a.transpose() * b;
+    else if (tb) c.noalias() += a * b.transpose();
+    else c.noalias() += a * b;
+    return;
+  }
+  if (!accumulate) {
+    c.resize(m, n);
+    c.setZero();
+  }
   cblas_sgemm(CblasColMajor, ta ? CblasTrans : CblasNoTrans, tb ? CblasTrans : CblasNoTrans, m, n, k, 1.0f, a.data(),
-              static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), 0.0f, c.data(), m);
+              static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), 1.0f, c.data(), m);
 }
 
 // dL/dZ from dL/dY and the activated output Y (all four derivatives can be
@@ -67,8 +84,9 @@ const Matrix& Mlp::forward(const Matrix& x) {
   const Matrix* in = &x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     Matrix& z = outputs_[i];
-    gemm(layers_[i].W, false, *in, false, z);
-    z.colwise() += layers_[i].b;
+    z.resize(layers_[i].W.rows(), in->cols());
+    z.colwise() = layers_[i].b;  // Z = b 1^T + W X: the product accumulates onto the bias
+    gemm(layers_[i].W, false, *in, false, z, true);
     nn::activate(layers_[i].act, z);
     in = &z;
   }
@@ -78,8 +96,9 @@ const Matrix& Mlp::forward(const Matrix& x) {
 void Mlp::predict(const Matrix& x, Matrix& y) const {
   Matrix h = x, z;
   for (const Layer& L : layers_) {
-    gemm(L.W, false, h, false, z);
-    z.colwise() += L.b;
+    z.resize(L.W.rows(), h.cols());
+    z.colwise() = L.b;
+    gemm(L.W, false, h, false, z, true);
     nn::activate(L.act, z);
     std::swap(h, z);
   }
