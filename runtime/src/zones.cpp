@@ -155,6 +155,17 @@ struct ZoneKeys {
       : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b), bounds(band_bounds()) {}
   double of(const Segment& mirrored) const { return straight ? segment_straight(band, mirrored) : segment_arc_key(arc, mirrored); }
   double length(double key) const { return straight ? std::min(key, band.length) : arc.length_from_key(key, band); }
+  // No contact of the band with the segment comes before this key, in either
+  // zone (a cheap bound to skip the exact test): its nearer end's x on a
+  // straight band; on an arc the lesser pseudo-angle of its ends, which
+  // bounds the whole segment's while it stays off the line x = 0 (psi wraps
+  // only there, on the ray from C through o; elsewhere the polar angle is
+  // monotone along a line).
+  double lower_bound(const Segment& m) const {
+    if (straight) return std::min(m.a.x, m.b.x);
+    if (std::min(m.a.x, m.b.x) <= 0.0 && std::max(m.a.x, m.b.x) >= 0.0) return 0.0;
+    return std::min(arc.pseudo_angle_of(m.a), arc.pseudo_angle_of(m.b));
+  }
   // False only when the segment's bounding box misses the band's: then it
   // cannot touch the band (a cheap test before the exact one).
   bool may_touch(const Segment& m) const {
@@ -284,6 +295,9 @@ ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::spa
   for (const Segment& e : edges) {
     const Segment m{mirror_if_right(curvature, e.a), mirror_if_right(curvature, e.b)};
     if (!b.may_touch(m)) continue;  // nor D_s, which lies inside D_b
+    // Nothing of it comes before either zone's first contact so far. (The max:
+    // a straight band's miss keys as its length, so D_s's key can be short of D_b's.)
+    if (b.lower_bound(m) >= std::max(key_s, key_b)) continue;
     // D_s lies inside D_b (ZoneConfig::validate), so an edge touches D_s no
     // earlier than D_b: one whose D_b contact is no earlier than the first
     // D_s contact so far changes neither, and most edges are such.

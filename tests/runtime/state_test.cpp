@@ -358,7 +358,7 @@ TEST(StateBuilderExact, FreeLengthsEqualTheBruteForceOverEveryWallAndReturn) {
     seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
     return lo + (hi - lo) * static_cast<double>(seed >> 11) / 9007199254740992.0;
   };
-  for (int q = 0; q < 200; ++q) {
+  for (int q = 0; q < 600; ++q) {
     const double s = uniform(0.0, path.length());
     const Vec2 p = path.point_at(s) + uniform(-0.6, 0.6) * left_normal(path.tangent_at(s));
     const Pose2 pose{p.x, p.y, std::atan2(path.tangent_at(s).y, path.tangent_at(s).x) + uniform(-0.5, 0.5)};
