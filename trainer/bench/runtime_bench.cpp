@@ -146,7 +146,7 @@ void BM_Decide(benchmark::State& state, Route route) {
     d = planner->decide(scans[f], poses[f], env->path(), speeds[f], env->goal_s(), (kFrames + calls) * dt);
     calls += 1, driving += d.reason == DecisionReason::driving;
     benchmark::DoNotOptimize(d.curvature);
-  });
+  }, kFrames);
   state.counters["driving_share"] = driving / calls;
   state.counters["shield_intervened"] = d.shield_intervened;
   state.counters["state_us"] = d.timings.state_us;
