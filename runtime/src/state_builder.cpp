@@ -290,8 +290,7 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
     return {StatusCode::invalid_argument, "scan has " + std::to_string(obs.ranges.size()) +
                                               " ranges, the spec needs " + std::to_string(spec_.laser.beams)};
   if (obs.path == nullptr) return {StatusCode::invalid_argument, "observation has no global path"};
-  if (!std::isfinite(obs.pose.x) || !std::isfinite(obs.pose.y) || !std::isfinite(obs.pose.theta) ||
-      !std::isfinite(obs.speed))
+  if (!obs.pose.finite() || !std::isfinite(obs.speed))
     return {StatusCode::invalid_argument, "pose or speed is not finite"};
   const GlobalPath& path = *obs.path;
   prepare(path);

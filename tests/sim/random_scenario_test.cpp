@@ -71,6 +71,23 @@ TEST(RandomScenario, OtherAgvsStartClearOfEverything) {
   EXPECT_GE(agvs, 3 * 300 * 85 / 100) << "moved on along the aisle, few left out";
 }
 
+TEST(RandomScenario, OtherAgvsStartClearOfTheConfiguredBody) {
+  // Bigger AGVs than the default (0.9 m x 0.6 m): the scenes are made for them,
+  // so the simulator built with the same body takes every one.
+  RandomScenarioConfig rc;
+  rc.other_agvs = 3, rc.obstacles_min = 0, rc.obstacles_max = 2, rc.same_way_probability = 0.5;
+  rc.body = {0.9, 0.6};
+  EnvConfig ec;
+  ec.body = rc.body;
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    const Scenario sc = random_scenario(rc, 7000 + seed);
+    for (std::size_t i = 0; i < sc.agvs.size(); ++i)
+      EXPECT_FALSE(overlaps(rc.body, sc.agvs[i].start, rc.body, sc.start)) << seed;
+    const auto env = Environment::create(sc, ec);
+    ASSERT_TRUE(env.ok()) << seed << ": " << env.status().message();
+  }
+}
+
 TEST(RandomScenario, TheTentacleRuleSolvesMostStaticLayouts) {
   const RandomScenarioConfig rc;
   int success = 0;

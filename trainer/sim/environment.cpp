@@ -62,7 +62,7 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
   }
   for (const ObstacleSpec& o : sc.obstacles) env.obstacles_.push_back({{o.position, o.radius}, o.motion, o.position});
 
-  if (!std::isfinite(sc.start.x) || !std::isfinite(sc.start.y) || !std::isfinite(sc.start.theta))
+  if (!sc.start.finite())
     return Status{StatusCode::invalid_argument, "start pose is not finite"};
   env.pose_ = sc.start;
   env.map_ = sc.map;
@@ -90,19 +90,19 @@ Result<Environment> Environment::create(const Scenario& sc, const EnvConfig& cfg
       return Status{StatusCode::invalid_argument, env.map_ ? "the start pose touches a wall of the map" : "the start pose touches an aisle edge"};
   // The other AGVs must start clear as well: one inside an obstacle or
   // another AGV would stand halted from its first step, a contact nobody made.
+  std::vector<Pose2> placed;  // the other AGVs checked so far
   for (std::size_t i = 0; i < env.agvs_.size(); ++i) {
     const Pose2& p = env.agvs_[i].pose;
     const std::string agv = "agvs[" + std::to_string(i) + "]";
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta))
-      return Status{StatusCode::invalid_argument, agv + ": start pose is not finite"};
-    for (std::size_t k = 0; k < env.circles_.size(); ++k)
-      if (overlaps(cfg.body, p, env.circles_[k]))
-        return Status{StatusCode::invalid_argument, agv + " starts overlapping obstacle " + std::to_string(k)};
-    if (overlaps(cfg.body, p, cfg.body, env.pose_))
-      return Status{StatusCode::invalid_argument, agv + " starts overlapping the AGV's start pose"};
-    for (std::size_t j = 0; j < i; ++j)
-      if (overlaps(cfg.body, p, cfg.body, env.agvs_[j].pose))
-        return Status{StatusCode::invalid_argument, agv + " starts overlapping agvs[" + std::to_string(j) + "]"};
+    if (!p.finite()) return Status{StatusCode::invalid_argument, agv + ": start pose is not finite"};
+    const StartOverlap hit = start_overlap(cfg.body, 0.0, p, env.circles_, env.pose_, placed);
+    switch (hit.with) {
+      case StartOverlap::With::nothing: break;
+      case StartOverlap::With::obstacle: return Status{StatusCode::invalid_argument, agv + " starts overlapping obstacle " + std::to_string(hit.index)};
+      case StartOverlap::With::ego: return Status{StatusCode::invalid_argument, agv + " starts overlapping the AGV's start pose"};
+      case StartOverlap::With::agv: return Status{StatusCode::invalid_argument, agv + " starts overlapping agvs[" + std::to_string(hit.index) + "]"};
+    }
+    placed.push_back(p);
   }
   return env;
 }

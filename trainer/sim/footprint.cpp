@@ -27,4 +27,16 @@ bool overlaps(const Footprint& a, const Pose2& pa, const Footprint& b, const Pos
   return false;
 }
 
+StartOverlap start_overlap(const Footprint& body, double clearance, const Pose2& start, std::span<const Circle> obstacles,
+                           const Pose2& ego, std::span<const Pose2> others) {
+  using With = StartOverlap::With;
+  const Footprint grown{body.length + 2.0 * clearance, body.width + 2.0 * clearance};
+  for (std::size_t i = 0; i < obstacles.size(); ++i)
+    if (overlaps(grown, start, obstacles[i])) return {With::obstacle, i};
+  if (overlaps(grown, start, body, ego)) return {With::ego, 0};
+  for (std::size_t i = 0; i < others.size(); ++i)
+    if (overlaps(grown, start, body, others[i])) return {With::agv, i};
+  return {};
+}
+
 }  // namespace agv::sim

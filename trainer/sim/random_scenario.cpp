@@ -31,28 +31,26 @@ Status RandomScenarioConfig::validate() const {
 
 namespace {
 
-// Whether an AGV body at `start` keeps kStartClearance from the scene's
+// Whether an AGV of `body` at `start` keeps kStartClearance from the scene's
 // obstacles (where they stand at the start), the ego and the AGVs placed so far.
-bool start_is_free(const Pose2& start, const Scenario& sc) {
+bool start_is_free(const Footprint& body, const Pose2& start, const Scenario& sc) {
   constexpr double kStartClearance = 0.1;  // [m]
-  const Footprint body, wider{body.length + 2.0 * kStartClearance, body.width + 2.0 * kStartClearance};
-  for (const ObstacleSpec& o : sc.obstacles)
-    if (overlaps(wider, start, Circle{o.position, o.radius})) return false;
-  if (overlaps(wider, start, body, sc.start)) return false;
-  for (const AgvSpec& a : sc.agvs)
-    if (overlaps(wider, start, body, a.start)) return false;
-  return true;
+  std::vector<Circle> obstacles;
+  for (const ObstacleSpec& o : sc.obstacles) obstacles.push_back({o.position, o.radius});
+  std::vector<Pose2> others;
+  for (const AgvSpec& a : sc.agvs) others.push_back(a.start);
+  return start_overlap(body, kStartClearance, start, obstacles, sc.start, others).with == StartOverlap::With::nothing;
 }
 
 // Of the arc lengths wanted, wanted + 0.5, wanted - 0.5, wanted + 1, ...
 // within [first, last], the first where an AGV at pose_at(s) starts free.
 template <class PoseAt>
-std::optional<double> free_start(PoseAt pose_at, double wanted, double first, double last, const Scenario& sc) {
+std::optional<double> free_start(const Footprint& body, PoseAt pose_at, double wanted, double first, double last, const Scenario& sc) {
   for (int m = 0; 0.5 * m <= last - first + 1e-9; ++m)
     for (const double sign : {1.0, -1.0}) {
       if (m == 0 && sign < 0.0) continue;
       const double s = wanted + sign * 0.5 * m;
-      if (s >= first - 1e-9 && s <= last + 1e-9 && start_is_free(pose_at(s), sc)) return s;
+      if (s >= first - 1e-9 && s <= last + 1e-9 && start_is_free(body, pose_at(s), sc)) return s;
     }
   return std::nullopt;
 }
@@ -179,7 +177,7 @@ Scenario random_scenario(const RandomScenarioConfig& cfg, std::uint64_t seed) {
       return Pose2{p.x, p.y, std::atan2(direction * t.y, direction * t.x)};
     };
     const double wanted = std::min(last_start, same_way ? s0 + 1.5 + 1.2 * i : s0 + cfg.goal_distance + 1.0 + 1.5 * i);
-    const std::optional<double> s_start = free_start(pose_at, wanted, first_start, last_start, sc);
+    const std::optional<double> s_start = free_start(cfg.body, pose_at, wanted, first_start, last_start, sc);
     if (!s_start) continue;
     AgvSpec a;
     for (double s = *s_start; same_way ? s < gp.length() + 2.0 : s > -2.0; s += 0.5 * direction) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/footprint.hpp"
 #include "sim/scenario.hpp"
 
 namespace agv::sim {
@@ -23,6 +24,7 @@ struct RandomScenarioConfig {
   double moving_probability = 0.0;  // chance that an obstacle moves
   double max_obstacle_speed = 0.2;  // [m/s]
   int other_agvs = 0;               // oncoming AGVs on the other side of the aisle (or ahead, see below)
+  Footprint body;                   // of every AGV (EnvConfig::body): the other AGVs start clear of it
   double other_agv_speed = 0.3;
   std::vector<std::string> other_agv_planners{"blind"};  // each AGV's planner drawn from these (AgvSpec::planner)
   double same_way_probability = 0.0;  // chance that an AGV drives ahead of the ego the same way instead of oncoming

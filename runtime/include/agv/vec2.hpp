@@ -29,6 +29,7 @@ struct Pose2 {
 
   Vec2 position() const { return {x, y}; }
   Vec2 heading() const { return {std::cos(theta), std::sin(theta)}; }
+  bool finite() const { return std::isfinite(x) && std::isfinite(y) && std::isfinite(theta); }
 };
 
 // The body frame of a pose, its rotation worked out once: for taking many
