@@ -228,7 +228,7 @@ TEST(FarthestAlongRay, NoPointOfTheBandLiesFartherAndTheFarthestIsReached) {
     const ZoneConfig judge{band, band};
     const Vec2 origin{0.6 * unit(rng) - 0.2, 0.4 * unit(rng) - 0.2};
     const double angle = (unit(rng) - 0.5) * 2.0 * M_PI;
-    const Vec2 u{std::cos(angle), std::sin(angle)};
+    const Vec2 u = direction(angle);
     const double reach = farthest_along_ray(curvature, band, origin, u);
     double farthest = -std::numeric_limits<double>::infinity();
     for (double t = 0.0; t < band.length + band.width + 1.0; t += 1e-3) {
