@@ -85,6 +85,10 @@ if(AGV_BUILD_TRAINER)
   target_compile_definitions(agv_map_tests PRIVATE AGV_TEST_SRC="${CMAKE_CURRENT_SOURCE_DIR}")
   gtest_discover_tests(agv_map_tests)
 
+  add_executable(agv_viz_tests viz/plot_test.cpp)
+  target_link_libraries(agv_viz_tests PRIVATE agv_viz GTest::gtest_main)
+  gtest_discover_tests(agv_viz_tests)
+
   add_executable(agv_learn_tests
     learn/mlp_test.cpp
     learn/replay_buffer_test.cpp

@@ -19,6 +19,24 @@ std::vector<double> moving_average(const std::vector<double>& y, int window) {
   return out;
 }
 
+std::vector<double> axis_ticks(double lo, double hi, int about) {
+  std::vector<double> ticks;
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo) || about < 1) return ticks;
+  const double magnitude = std::pow(10.0, std::floor(std::log10((hi - lo) / about)));
+  double step = magnitude;
+  long best = -1;
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    const double candidate = m * magnitude;
+    const long count = static_cast<long>(std::floor(hi / candidate) - std::ceil(lo / candidate)) + 1;
+    if (best < 0 || std::abs(count - about) < std::abs(best - about)) step = candidate, best = count;
+  }
+  // By index, not by adding steps: k * step lands on the round values (and
+  // one on an end of the range counts, whatever the rounding of lo / step).
+  const auto first = static_cast<long>(std::ceil(lo / step - 1e-9)), last = static_cast<long>(std::floor(hi / step + 1e-9));
+  for (long k = first; k <= last; ++k) ticks.push_back(static_cast<double>(k) * step);
+  return ticks;
+}
+
 cv::Mat plot_lines(const std::vector<Series>& series, const PlotOptions& o) {
   cv::Mat img(o.height, o.width, CV_8UC3, cv::Scalar(255, 255, 255));
   const int left = 80, right = 20, top = 50, bottom = 60;
@@ -37,15 +55,17 @@ cv::Mat plot_lines(const std::vector<Series>& series, const PlotOptions& o) {
     return cv::Point(left + static_cast<int>((x - x0) / (x1 - x0) * (o.width - left - right)),
                      top + static_cast<int>((y1 - y) / (y1 - y0) * (o.height - top - bottom)));
   };
-  // Axes, grid and tick labels.
+  // Axes, grid and tick labels at round values.
   char buf[64];
-  for (int i = 0; i <= 5; ++i) {
-    const double y = y0 + (y1 - y0) * i / 5.0, x = x0 + (x1 - x0) * i / 5.0;
+  for (const double y : axis_ticks(y0, y1)) {
     cv::line(img, px(x0, y), px(x1, y), {230, 230, 230}, 1);
-    std::snprintf(buf, sizeof buf, "%.4g", y);
+    std::snprintf(buf, sizeof buf, "%g", y);
     cv::putText(img, buf, {5, px(x0, y).y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {60, 60, 60}, 1, cv::LINE_AA);
-    std::snprintf(buf, sizeof buf, "%.4g", x);
-    cv::putText(img, buf, {px(x, y0).x - 15, o.height - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {60, 60, 60}, 1, cv::LINE_AA);
+  }
+  for (const double x : axis_ticks(x0, x1)) {
+    cv::line(img, px(x, y0), px(x, y0) + cv::Point(0, 5), {80, 80, 80}, 1);
+    std::snprintf(buf, sizeof buf, "%g", x);
+    cv::putText(img, buf, {px(x, y0).x - 10, o.height - bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {60, 60, 60}, 1, cv::LINE_AA);
   }
   cv::rectangle(img, px(x0, y1), px(x1, y0), {80, 80, 80}, 1);
   for (const Series& s : series) {

@@ -20,6 +20,10 @@ struct PlotOptions {
 };
 
 cv::Mat plot_lines(const std::vector<Series>& series, const PlotOptions& opts);
+// Tick values for an axis over [lo, hi]: the multiples within it of a round
+// step (1, 2 or 5 times a power of ten), the step that gives nearest `about`
+// ticks. Empty for an empty or non-finite range.
+std::vector<double> axis_ticks(double lo, double hi, int about = 5);
 std::vector<double> moving_average(const std::vector<double>& y, int window);
 
 }  // namespace agv::viz
