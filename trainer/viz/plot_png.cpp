@@ -74,15 +74,29 @@ cv::Mat plot_lines(const std::vector<Series>& series, const PlotOptions& o) {
       if (std::isfinite(s.y[i])) pts.push_back(px(s.x[i], s.y[i]));
     if (pts.size() > 1) cv::polylines(img, pts, false, s.color, s.thickness, cv::LINE_AA);
   }
-  int ly = top + 15;
-  for (const Series& s : series) {
-    cv::line(img, {o.width - 230, ly - 4}, {o.width - 200, ly - 4}, s.color, 2, cv::LINE_AA);
-    cv::putText(img, s.label, {o.width - 195, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {30, 30, 30}, 1, cv::LINE_AA);
-    ly += 18;
-  }
   cv::putText(img, o.title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {20, 20, 20}, 1, cv::LINE_AA);
   cv::putText(img, o.x_label, {o.width / 2 - 40, o.height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {20, 20, 20}, 1, cv::LINE_AA);
   cv::putText(img, o.y_label, {5, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {20, 20, 20}, 1, cv::LINE_AA);
+  // The legend in one row above the plot, right-aligned beside the axis
+  // label, where it hides no curve; stacked inside the top right when the
+  // row would not fit there.
+  constexpr double kLegendScale = 0.45;
+  constexpr int kSwatch = 30, kGap = 5, kSpacing = 18;
+  int baseline = 0, row = 0;
+  const int y_label_end = 5 + cv::getTextSize(o.y_label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline).width;
+  std::vector<int> widths;
+  for (const Series& s : series) {
+    widths.push_back(cv::getTextSize(s.label, cv::FONT_HERSHEY_SIMPLEX, kLegendScale, 1, &baseline).width);
+    row += kSwatch + kGap + widths.back() + kSpacing;
+  }
+  const bool in_row = o.width - right - row >= y_label_end + kSpacing;
+  int lx = in_row ? o.width - right - row + kSpacing : o.width - 230, ly = in_row ? top - 8 : top + 15;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    cv::line(img, {lx, ly - 4}, {lx + kSwatch, ly - 4}, series[i].color, 2, cv::LINE_AA);
+    cv::putText(img, series[i].label, {lx + kSwatch + kGap, ly}, cv::FONT_HERSHEY_SIMPLEX, kLegendScale, {30, 30, 30}, 1, cv::LINE_AA);
+    if (in_row) lx += kSwatch + kGap + widths[i] + kSpacing;
+    else ly += kSpacing;
+  }
   return img;
 }
 
