@@ -239,7 +239,7 @@ Result<EvalSummary> evaluate(const PolicyFactory& make_policy, const std::vector
       if (!runs[i]->ok()) failed = true;
     }
   };
-  const std::size_t threads = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, std::max<std::size_t>(1, scenarios.size()));
+  const std::size_t threads = std::min<std::size_t>(std::max(jobs, 1), std::max<std::size_t>(scenarios.size(), 1));
   {
     std::vector<std::jthread> pool;
     for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);

@@ -63,6 +63,14 @@ void activation_grad(Activation a, const Matrix& y, Matrix& d) {
   }
 }
 
+// Z = act(b 1^T + W X): the product accumulates onto the bias.
+void dense_forward(const Layer& L, const Matrix& x, Matrix& z) {
+  z.resize(L.W.rows(), x.cols());
+  z.colwise() = L.b;
+  gemm(L.W, false, x, false, z, true);
+  nn::activate(L.act, z);
+}
+
 }  // namespace
 
 Mlp::Mlp(const std::vector<int>& sizes, Activation hidden, Activation output, sim::Rng& rng) {
@@ -83,12 +91,8 @@ const Matrix& Mlp::forward(const Matrix& x) {
   input_ = &x;
   const Matrix* in = &x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    Matrix& z = outputs_[i];
-    z.resize(layers_[i].W.rows(), in->cols());
-    z.colwise() = layers_[i].b;  // Z = b 1^T + W X: the product accumulates onto the bias
-    gemm(layers_[i].W, false, *in, false, z, true);
-    nn::activate(layers_[i].act, z);
-    in = &z;
+    dense_forward(layers_[i], *in, outputs_[i]);
+    in = &outputs_[i];
   }
   return outputs_.back();
 }
@@ -96,10 +100,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
 void Mlp::predict(const Matrix& x, Matrix& y) const {
   Matrix h = x, z;
   for (const Layer& L : layers_) {
-    z.resize(L.W.rows(), h.cols());
-    z.colwise() = L.b;
-    gemm(L.W, false, h, false, z, true);
-    nn::activate(L.act, z);
+    dense_forward(L, h, z);
     std::swap(h, z);
   }
   y = std::move(h);

@@ -31,26 +31,25 @@ Status RandomScenarioConfig::validate() const {
 
 namespace {
 
-// Whether an AGV of `body` at `start` keeps kStartClearance from the scene's
-// obstacles (where they stand at the start), the ego and the AGVs placed so far.
-bool start_is_free(const Footprint& body, const Pose2& start, const Scenario& sc) {
+// Of the arc lengths wanted, wanted + 0.5, wanted - 0.5, wanted + 1, ...
+// within [first, last], the first where an AGV of `body` at pose_at(s) keeps
+// kStartClearance from the scene's obstacles (where they stand at the start),
+// the ego and the AGVs placed so far.
+template <class PoseAt>
+std::optional<double> free_start(const Footprint& body, PoseAt pose_at, double wanted, double first, double last, const Scenario& sc) {
   constexpr double kStartClearance = 0.1;  // [m]
   std::vector<Circle> obstacles;
   for (const ObstacleSpec& o : sc.obstacles) obstacles.push_back({o.position, o.radius});
   std::vector<Pose2> others;
   for (const AgvSpec& a : sc.agvs) others.push_back(a.start);
-  return start_overlap(body, kStartClearance, start, obstacles, sc.start, others).with == StartOverlap::With::nothing;
-}
-
-// Of the arc lengths wanted, wanted + 0.5, wanted - 0.5, wanted + 1, ...
-// within [first, last], the first where an AGV at pose_at(s) starts free.
-template <class PoseAt>
-std::optional<double> free_start(const Footprint& body, PoseAt pose_at, double wanted, double first, double last, const Scenario& sc) {
+  auto free_at = [&](double s) {
+    return start_overlap(body, kStartClearance, pose_at(s), obstacles, sc.start, others).with == StartOverlap::With::nothing;
+  };
   for (int m = 0; 0.5 * m <= last - first + 1e-9; ++m)
     for (const double sign : {1.0, -1.0}) {
       if (m == 0 && sign < 0.0) continue;
       const double s = wanted + sign * 0.5 * m;
-      if (s >= first - 1e-9 && s <= last + 1e-9 && start_is_free(body, pose_at(s), sc)) return s;
+      if (s >= first - 1e-9 && s <= last + 1e-9 && free_at(s)) return s;
     }
   return std::nullopt;
 }
