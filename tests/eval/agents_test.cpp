@@ -145,6 +145,41 @@ TEST(Agents, SelfPlayAgvsUseThePlannerUnderEvaluationAndParkAtTheirEnd) {
   EXPECT_EQ(other.speed_now, 0.0);
 }
 
+// A driven AGV's planner is told the speed it drove, not the one it
+// commanded: held by its safety stop it stands, and a planner that took the
+// command for motion would read the standing returns ahead as closing in
+// (every other step: a stop for a closer, then a drive the field holds).
+class AlwaysDrive : public policies::Policy {
+ public:
+  explicit AlwaysDrive(std::vector<double>* seen) : seen_(seen) {}
+  std::string name() const override { return "always-drive"; }
+  policies::Command act(const policies::PolicyInput& in) override {
+    seen_->push_back(in.speed);
+    return {0.0, 0.5};
+  }
+
+ private:
+  std::vector<double>* seen_;
+};
+
+TEST(Agents, ADrivenAgvHeldByItsSafetyStopIsToldItStands) {
+  // The other AGV starts facing the standing ego, 0.9 m between their
+  // centres: its protective field at 0.5 m/s reaches 0.7 m from its centre,
+  // the ego's front face lies 0.6 m from it.
+  auto sc = sim::parse_scenario(kAisle + "agvs:\n  - {start: {x: 1.9, y: 0, theta: 3.14159265}, path: [[1.9, 0], [0, 0]], speed: 0.5, planner: self}\n");
+  ASSERT_TRUE(sc.ok()) << sc.status().to_string();
+  auto env = sim::Environment::create(*sc, {});
+  ASSERT_TRUE(env.ok()) << env.status().to_string();
+  std::vector<double> seen;
+  const PolicyFactory always = [&]() -> Result<std::unique_ptr<policies::Policy>> { return std::unique_ptr<policies::Policy>(std::make_unique<AlwaysDrive>(&seen)); };
+  ASSERT_TRUE(attach_agent_drivers(*env, *sc, nullptr, &always).ok());
+  const Vec2 start = env->other_agvs()[0].pose.position();
+  for (int i = 0; i < 10; ++i) env->step(0.0, 0.0);
+  EXPECT_LT(norm(env->other_agvs()[0].pose.position() - start), 1e-9) << "the field holds it";
+  ASSERT_EQ(seen.size(), 10u);
+  for (double v : seen) EXPECT_EQ(v, 0.0) << "it commanded 0.5 m/s every step and drove none";
+}
+
 TEST(Agents, TheDynamicSuitesHaveWhatTheySay) {
   auto reactive = make_suite("random-dynamic", 40, 1);
   auto blind = make_suite("random-dynamic-blind", 40, 1);

@@ -53,7 +53,7 @@ EpisodeRecord run_episode(sim::Environment& env, policies::Policy& policy, State
     const Observation obs{ranges, env.pose(), env.speed(), &env.path(), env.goal_s(), env.time_s()};
     if (Status s = builder.build(obs, state); !s.ok()) break;  // cannot happen with a matching spec
     if (opts.state_every > 0 && env.steps() % opts.state_every == 0) rec.states.insert(rec.states.end(), state.begin(), state.end());
-    const policies::Command cmd = policy.act({ranges, builder, state, env.path(), env.pose(), env.goal_s(), env.time_s()});
+    const policies::Command cmd = policy.act({ranges, builder, state, env.path(), env.pose(), env.speed(), env.goal_s(), env.time_s()});
     rec.decision_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     rec.commands.push_back(cmd);
     if (opts.record_free_views) rec.free_views.push_back(free_view(builder, cmd.curvature));

@@ -15,7 +15,7 @@
 namespace agv::eval {
 
 policies::Command PlannerPolicy::act(const policies::PolicyInput& in) {
-  const Decision d = planner_.decide(in.scan, in.pose, in.path, planner_.last_speed(), in.goal_s, in.stamp);
+  const Decision d = planner_.decide(in.scan, in.pose, in.path, in.speed, in.goal_s, in.stamp);
   return {d.curvature, d.speed, d.tentacle, to_string(d.reason), d.shield_intervened};
 }
 

@@ -16,6 +16,7 @@ struct PolicyInput {
   std::span<const float> s;       // the state vector it built
   const GlobalPath& path;
   Pose2 pose;
+  double speed = 0.0;             // [m/s] what the AGV drove in the last step (its odometry), not what was commanded
   double goal_s = 0.0;
   double stamp = -1.0;            // when the scan was taken [s] (simulated time)
 };
