@@ -211,15 +211,27 @@ void StateBuilder::update_closing(const Observation& obs, double dt) {
     beam[i] = (ahead & (j >= 0) & (j < n)) ? j : -1;
     dist2[i] = ux * ux + uy * uy;
   }
-  // The nearest per sector (compared squared: the root is monotone).
+  // The nearest per sector (compared squared: the root is monotone). A step
+  // moves a return a few beams at most, so consecutive returns land in one
+  // sector for long runs: the run's minimum stays in a register until the
+  // sector changes (a minimum stored back to predicted_ every beam made each
+  // beam wait for the last one's store).
   std::fill(predicted_.begin(), predicted_.end(), std::numeric_limits<float>::infinity());
   float* predicted = predicted_.data();
   const int* sector_of = sector_of_beam_.data();
+  int run_sector = -1;
+  float run_min = 0.0f;
   for (int i = 0; i < n; ++i) {
     if (beam[i] < 0) continue;
-    float& p = predicted[sector_of[beam[i]]];
-    p = p < dist2[i] ? p : dist2[i];
+    const int k = sector_of[beam[i]];
+    if (k != run_sector) {
+      if (run_sector >= 0) predicted[run_sector] = std::min(predicted[run_sector], run_min);
+      run_sector = k, run_min = dist2[i];
+    } else {
+      run_min = std::min(run_min, dist2[i]);
+    }
   }
+  if (run_sector >= 0) predicted[run_sector] = std::min(predicted[run_sector], run_min);
   for (float& p : predicted_) p = std::sqrt(p);
   const float far = static_cast<float>(0.999 * laser.range_max), inv_dt = static_cast<float>(1.0 / dt);
   for (int k = 0; k < sectors; ++k)
