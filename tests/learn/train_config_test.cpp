@@ -37,6 +37,18 @@ TEST(TrainConfig, AMixtureKindInheritsTheEnvKeysItDoesNotSet) {
   EXPECT_EQ(kinds[1].scenes.other_agv_planners, std::vector<std::string>{"self"});
 }
 
+// How narrow the gaps beside obstacles may be: a scene key like the others,
+// refused where it leaves no room for the obstacle (0.5 aisle + r = 1.5 m).
+TEST(TrainConfig, TheGapBesideObstaclesIsASceneKey) {
+  auto c = parse_train_config("env:\n  min_gap: 0.7\n  mixture:\n    - {weight: 1}\n    - {weight: 1, min_gap: 0.5}\n", "gap.yaml");
+  ASSERT_TRUE(c.ok()) << c.status().to_string();
+  ASSERT_EQ(c->scene_kinds().size(), 2u);
+  EXPECT_DOUBLE_EQ(c->scene_kinds()[0].scenes.min_gap, 0.7);
+  EXPECT_DOUBLE_EQ(c->scene_kinds()[1].scenes.min_gap, 0.5);
+  expect_refused("env:\n  mixture:\n    - {weight: 1, min_gap: 1.6}\n", "min_gap must be positive and leave room for obstacles");
+  expect_refused("env:\n  min_gap: 0\n", "env.min_gap'");
+}
+
 TEST(TrainConfig, WithoutAMixtureEverySceneComesFromTheEnvKeys) {
   auto c = parse_train_config("env:\n  other_agvs: 1\n", "plain.yaml");
   ASSERT_TRUE(c.ok());
@@ -77,6 +89,9 @@ TEST(TrainConfig, TheScenesBelongToTheConfig) {
   EXPECT_EQ(shipped->describe().find("scenes="), std::string::npos);  // so its runs' checkpoints still resume
   EXPECT_NE(plain->describe(), moving->describe());
   EXPECT_NE(moving->describe(), mixed->describe());
+  auto narrow = parse_train_config("seed: 3\nenv:\n  min_gap: 0.5\n", "n.yaml");
+  ASSERT_TRUE(narrow.ok());
+  EXPECT_NE(plain->describe(), narrow->describe());
 }
 
 // env.shield: training through the vehicle's shield is another run; off, a

@@ -22,6 +22,8 @@ env:
   same_way_probability: 0.0  # chance that an other AGV drives ahead the same way instead of oncoming
   crossing_probability: 0.0  # chance of a person crossing the aisle ahead (0.8-1.3 m/s)
   cart_probability: 0.0      # chance of a slow cart ahead, along the aisle
+  min_gap: 0.65              # free width [m] each obstacle leaves beside it, on one side at least (the AGV is 0.4 m
+                             # wide; narrow-passage's gaps are 0.50-0.60 m, narrower than any scene trained on at 0.65)
   # maps: [warehouse.yaml]   # optional: Nav2 map_server files (relative to this file): scenes are random routes on
                              # them (A*, 8-25 m, obstacles_min..max obstacles, crossing_probability people) instead
                              # of aisles; in a mixture entry, `maps: []` turns them off for that kind

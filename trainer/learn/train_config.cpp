@@ -22,8 +22,9 @@ std::string describe_scenes(const std::vector<SceneKind>& kinds) {
     o << "{w=" << k.weight << ",obstacles=" << c.obstacles_min << "-" << c.obstacles_max << ",curve=" << c.curve_probability
       << ",moving=" << c.moving_probability << ",agvs=" << c.other_agvs << ",planners=";
     for (const std::string& p : c.other_agv_planners) o << p << "+";
-    o << ",same_way=" << c.same_way_probability << ",crossing=" << c.crossing_probability << ",cart=" << c.cart_probability
-      << ",maps=";
+    o << ",same_way=" << c.same_way_probability << ",crossing=" << c.crossing_probability << ",cart=" << c.cart_probability;
+    if (c.min_gap != sim::RandomScenarioConfig{}.min_gap) o << ",gap=" << c.min_gap;  // (added later: earlier runs resume)
+    o << ",maps=";
     for (const auto& m : k.maps) o << m->map().width() << "x" << m->map().height() << "@" << m->map().resolution() << "/" << m->walls().size() << "+";
     o << "}";
   }
@@ -73,7 +74,7 @@ namespace {
 // The keys of one kind of random scene, at env and in each env.mixture entry.
 const std::vector<const char*> kSceneKeys{"obstacles_min",        "obstacles_max", "curve_probability",    "moving_probability",
                                           "other_agvs",           "other_agv_planners", "same_way_probability", "crossing_probability",
-                                          "cart_probability", "maps"};
+                                          "cart_probability", "min_gap", "maps"};
 
 // env.maps: map_server YAML files, relative to the config file. Each must
 // give a scene here, so that a map with no route fails now, not as a worker
@@ -106,6 +107,7 @@ void read_scene_keys(const config::Section& e, sim::RandomScenarioConfig& sc) {
   e.number("same_way_probability", sc.same_way_probability, 0.0, 1.0);
   e.number("crossing_probability", sc.crossing_probability, 0.0, 1.0);
   e.number("cart_probability", sc.cart_probability, 0.0, 1.0);
+  e.number("min_gap", sc.min_gap, 0.01, 10.0);  // RandomScenarioConfig::validate then asks for room beside the obstacle
   if (sc.obstacles_max < sc.obstacles_min) e.fail(e.child("obstacles_max"), e.name("obstacles_max"), "is below " + e.name("obstacles_min"));
 }
 
