@@ -254,8 +254,9 @@ TEST(HostilePush, VersionsAreBoundedAndNothingDeliveredIsNotSuccess) {
   for (const char* bad : {"9223372036854775808", "-1", "0", "1e9"})
     expect_refused(agv_exec({"push", model, "--key", key, "--domain", domain, "--version", bad, "--wait", "0"}), 2,
                    "--version: model version", std::string("--version ") + bad);
+  // (The version is the shipped model's own, from its metadata.)
   expect_refused(agv_exec({"push", model, "--key", key, "--domain", domain, "--wait", "0.5"}), 1,
-                 "0 of at least 1 vehicle(s) took agv_actor version 59 within 0.5 s", "push to nobody");
+                 "0 of at least 1 vehicle(s) took agv_actor version ", "push to nobody");
   EXPECT_EQ(agv_exec({"push", model, "--key", key, "--domain", domain, "--wait", "0", "--min-vehicles", "0"}).exit_code, 0)
       << "with --min-vehicles 0 a publish alone is enough";
 }
