@@ -49,6 +49,23 @@ TEST(TrainConfig, TheGapBesideObstaclesIsASceneKey) {
   expect_refused("env:\n  min_gap: 0\n", "env.min_gap'");
 }
 
+// A config names only what differs from default.yaml (shipped-model.yaml
+// does): that holds while default.yaml is the built-in defaults.
+TEST(TrainConfig, DefaultYamlIsTheBuiltInDefaultsAndTheShippedConfigNamesItsChanges) {
+  auto file = load_train_config(std::string(AGV_SOURCE_DIR) + "/trainer/configs/default.yaml");
+  auto builtin = parse_train_config("seed: 1\n", "builtin.yaml");
+  ASSERT_TRUE(file.ok() && builtin.ok()) << file.status().to_string();
+  EXPECT_EQ(file->describe(), builtin->describe());
+  auto shipped = load_train_config(std::string(AGV_SOURCE_DIR) + "/trainer/configs/shipped-model.yaml");
+  ASSERT_TRUE(shipped.ok()) << shipped.status().to_string();
+  EXPECT_TRUE(shipped->shield);
+  EXPECT_DOUBLE_EQ(shipped->reward.shield_cost, 0.5);
+  const std::vector<SceneKind> kinds = shipped->scene_kinds();
+  ASSERT_EQ(kinds.size(), 3u);
+  EXPECT_EQ(kinds[1].scenes.other_agv_planners, std::vector<std::string>{"self"});
+  EXPECT_DOUBLE_EQ(kinds[2].scenes.min_gap, 0.5);
+}
+
 TEST(TrainConfig, WithoutAMixtureEverySceneComesFromTheEnvKeys) {
   auto c = parse_train_config("env:\n  other_agvs: 1\n", "plain.yaml");
   ASSERT_TRUE(c.ok());
