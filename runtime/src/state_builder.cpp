@@ -53,6 +53,8 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   runs_per_tentacle_ = (spec_.sectors + 1) / 2;
   point_runs_.resize(curvatures_.size() * runs_per_tentacle_);
   point_run_count_.assign(curvatures_.size(), 0);
+  contact_keys_.resize(curvatures_.size());
+  reference_lengths_.assign(curvatures_.size(), ZoneFreeLengths{spec_.zones.collision.length, spec_.zones.warning.length});
   // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.
   sector_angle_.resize(static_cast<std::size_t>(sectors));
   for (int k = 0, first = 0; k < sectors; first += sector_beams_[k], ++k) {
@@ -282,15 +284,17 @@ void StateBuilder::find_point_runs() {
   }
 }
 
-ZoneFreeLengths StateBuilder::reference_free_lengths(int tentacle) const {
-  const std::span<const PointRun> runs(point_runs_.data() + static_cast<std::size_t>(tentacle) * runs_per_tentacle_,
-                                       static_cast<std::size_t>(point_run_count_[tentacle]));
-  return free_lengths(curvatures_[tentacle], spec_.zones, xs_, ys_, runs, near_edges_);
+void StateBuilder::update_reference_free_lengths() {
+  for (std::size_t t = 0; t < curvatures_.size(); ++t) {
+    const std::span<const PointRun> runs(point_runs_.data() + t * runs_per_tentacle_, static_cast<std::size_t>(point_run_count_[t]));
+    contact_keys_[t] = zone_contact_keys(curvatures_[t], spec_.zones, xs_, ys_, runs, near_edges_);
+  }
+  free_lengths_from_keys(curvatures_, spec_.zones, contact_keys_, reference_lengths_);
 }
 
 ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
   for (std::size_t t = 0; t < curvatures_.size(); ++t)
-    if (curvatures_[t] == curvature) return reference_free_lengths(static_cast<int>(t));
+    if (curvatures_[t] == curvature) return reference_lengths_[t];
   return free_lengths(curvature, spec_.zones, points_x(), points_y(), near_edges_);
 }
 
@@ -316,8 +320,9 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   update_motion(obs, state.subspan(0, spec_.sectors), state);
   float* free_s = state.data() + spec_.free_length_offset();
   float* free_b = free_s + spec_.tentacles.n;
+  update_reference_free_lengths();
   for (int k = 0; k < spec_.tentacles.n; ++k) {
-    const ZoneFreeLengths f = reference_free_lengths(k);
+    const ZoneFreeLengths& f = reference_lengths_[k];
     free_s[k] = static_cast<float>(f.collision / spec_.zones.collision.length);
     free_b[k] = static_cast<float>(f.warning / spec_.zones.warning.length);
   }

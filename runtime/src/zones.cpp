@@ -18,11 +18,42 @@ double pseudo_angle(double x, double y) {
   return y >= 0 ? 1.0 - r : 3.0 + r;
 }
 double wrap_positive(double psi) { return psi < 0 ? psi + kTwoPi : psi; }
-// Its inverse, as an angle in [0, 2pi).
-double angle_from_pseudo(double p) {
-  const double r = p <= 2.0 ? 1.0 - p : p - 3.0;
-  const double y = p <= 2.0 ? 1.0 - std::abs(r) : -(1.0 - std::abs(r));
-  return wrap_positive(std::atan2(y, r));
+
+// atan(t) for |t| <= 1 without a library call, so that a loop over many
+// tentacles' keys vectorizes: |t| is moved next to the nearest of tan(j pi/8),
+// j = 0, 1, 2 (atan a = c + atan((a - tan c) / (1 + a tan c))), which leaves
+// |u| <= tan(pi/16), where twelve terms of the Taylor series are exact to
+// double rounding (the first left out is below 2e-17 u).
+[[gnu::always_inline]] inline double atan_unit(double t) {
+  constexpr double kTaylor[12] = {1.0,       -1.0 / 3,  1.0 / 5,   -1.0 / 7,  1.0 / 9,   -1.0 / 11,
+                                  1.0 / 13,  -1.0 / 15, 1.0 / 17,  -1.0 / 19, 1.0 / 21,  -1.0 / 23};
+  const double a = std::abs(t);
+  const bool far = a > 0.668178637919298919;  // tan(3 pi/16)
+  const bool mid = a > 0.198912367379658006;  // tan(pi/16)
+  const double tan_c = far ? 1.0 : (mid ? 0.414213562373095049 : 0.0);
+  const double c = far ? M_PI / 4 : (mid ? M_PI / 8 : 0.0);
+  const double u = (a - tan_c) / (1.0 + a * tan_c);
+  const double z = u * u;
+  double sum = kTaylor[11];
+  for (int k = 10; k >= 0; --k) sum = sum * z + kTaylor[k];
+  return std::copysign(c + u * sum, t);
+}
+
+// The inverse of pseudo_angle, as an angle in [0, 2pi]: in quadrant
+// q = floor(p) the diamond's point is (1 - f, f) turned by q pi/2
+// (f = p - q), at angle atan2(f, 1 - f) = pi/4 + atan(2f - 1), as f + (1 - f) = 1.
+[[gnu::always_inline]] inline double angle_from_pseudo(double p) {
+  const double q = std::floor(p);
+  return q * (0.5 * M_PI) + 0.25 * M_PI + atan_unit(2.0 * (p - q) - 1.0);
+}
+
+// A zone's free length from its first contact's key (+inf: no contact): the
+// key itself on a straight band, the arc length to its angle on an arc of
+// `radius` (1 / |curvature|). A key past the band's end gives its length.
+[[gnu::always_inline]] inline double length_from_key(bool straight, double radius, double length, double key) {
+  if (straight) return std::min(key, length);
+  const double arc = angle_from_pseudo(key) * radius;  // NaN for +inf, not used then
+  return key <= std::numeric_limits<double>::max() ? std::min(length, arc) : length;
 }
 
 // Arcs are handled as left turns: a right turn is the mirror image in y.
@@ -55,10 +86,6 @@ struct ArcBand {
   // Free length from the first angle in [0, 2pi) at which the band is touched.
   double length_from_angle(double psi, const Band& band) const {
     return psi > phi_max ? band.length : std::min(band.length, psi * radius);
-  }
-  // The same from the first contact's pseudo-angle (+inf: no contact).
-  double length_from_key(double key, const Band& band) const {
-    return std::isfinite(key) ? length_from_angle(angle_from_pseudo(key), band) : band.length;
   }
 };
 
@@ -154,7 +181,7 @@ struct ZoneKeys {
   ZoneKeys(double curvature, const Band& b)
       : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b), bounds(band_bounds()) {}
   double of(const Segment& mirrored) const { return straight ? segment_straight(band, mirrored) : segment_arc_key(arc, mirrored); }
-  double length(double key) const { return straight ? std::min(key, band.length) : arc.length_from_key(key, band); }
+  double length(double key) const { return length_from_key(straight, arc.radius, band.length, key); }
   // No contact of the band with the segment comes before this key, in either
   // zone (a cheap bound to skip the exact test): its nearer end's x on a
   // straight band; on an arc the lesser pseudo-angle of its ends, which
@@ -282,8 +309,8 @@ PointKeys point_keys(double curvature, const ZoneKeys& zs, const ZoneKeys& zb, s
 
 }  // namespace
 
-ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
-                             std::span<const PointRun> runs, std::span<const Segment> edges) {
+ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                                  std::span<const PointRun> runs, std::span<const Segment> edges) {
   const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
   double key_s = std::numeric_limits<double>::infinity(), key_b = key_s;
   for (const PointRun& run : runs) {
@@ -305,7 +332,32 @@ ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::spa
     key_b = std::min(key_b, warning);
     if (warning < key_s) key_s = std::min(key_s, s.of(m));
   }
-  return {s.length(key_s), b.length(key_b)};
+  return {key_s, key_b};
+}
+
+void free_lengths_from_keys(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const ZoneContactKeys> keys,
+                            std::span<ZoneFreeLengths> lengths) {
+  const std::size_t n = std::min({curvatures.size(), keys.size(), lengths.size()});
+  const double length_s = zones.collision.length, length_b = zones.warning.length;
+  const double* curvature = curvatures.data();
+  const ZoneContactKeys* key = keys.data();
+  ZoneFreeLengths* out = lengths.data();
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c = std::abs(curvature[i]);
+    const bool straight = c < kStraight;
+    const double radius = 1.0 / (straight ? 1.0 : c);  // as ArcBand's
+    out[i].collision = length_from_key(straight, radius, length_s, key[i].collision);
+    out[i].warning = length_from_key(straight, radius, length_b, key[i].warning);
+  }
+}
+
+ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                             std::span<const PointRun> runs, std::span<const Segment> edges) {
+  const ZoneContactKeys keys = zone_contact_keys(curvature, zones, xs, ys, runs, edges);
+  ZoneFreeLengths lengths;
+  free_lengths_from_keys(std::span(&curvature, 1), zones, std::span(&keys, 1), std::span(&lengths, 1));
+  return lengths;
 }
 
 ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,

@@ -90,6 +90,52 @@ TEST(ZonesArc, SegmentCrossingTheStartIsHitAtZero) {
   EXPECT_EQ(free_length(0.0, kBand, Segment{{0.0, -1.0}, {0.0, 1.0}}), 0.0);
 }
 
+// A wall along a radius of the turn at angle psi from the start is first
+// touched after the arc length R psi: across the whole turn (every octant of
+// the arc tangent the key becomes), both ways, tight and wide turns.
+TEST(ZonesArc, RadialWallIsReachedAtItsAngleAllTheWayRound) {
+  for (const double kappa : {2.0, 0.9, 0.25}) {
+    const double R = 1.0 / kappa;
+    const Band band{0.5, 2.0 * M_PI * R + 1.0};
+    for (int i = 1; i < 720; ++i) {
+      const double psi = i * (2.0 * M_PI / 720) - 1e-3;  // off the octants' ends too
+      const Vec2 out{std::sin(psi), -std::cos(psi)};  // from C = (0, R) towards the arc at psi
+      const Segment wall{Vec2{0.0, R} + (R - 0.4) * out, Vec2{0.0, R} + (R + 0.4) * out};
+      ASSERT_NEAR(free_length(kappa, band, wall), R * psi, 1e-12 * R) << "kappa " << kappa << " psi " << psi;
+      const Segment mirrored{{wall.a.x, -wall.a.y}, {wall.b.x, -wall.b.y}};
+      ASSERT_NEAR(free_length(-kappa, band, mirrored), R * psi, 1e-12 * R) << "kappa " << -kappa << " psi " << psi;
+    }
+  }
+}
+
+// Many tentacles' keys turned into lengths at once give what each tentacle's
+// free_lengths gives alone, contact or none, straight or turning.
+TEST(ZonesProperty, LengthsFromKeysInOnePassEqualEachTentacleAlone) {
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<float> ux(0.0f, 3.0f), uy(-3.0f, -0.4f);  // returns on the right only
+  std::vector<float> xs(40), ys(40);
+  for (std::size_t i = 0; i < xs.size(); ++i) xs[i] = ux(gen), ys[i] = uy(gen);
+  const std::vector<Segment> edges{{{-1.0, -1.0}, {6.0, -1.3}}};
+  const ZoneConfig z;
+  const TentacleFamily family{0.5, 1.6, 15};
+  std::vector<double> kappas{0.0, 1e-12, -4.0};
+  for (int k = 0; k < family.n; ++k) kappas.push_back(family.curvature(k));
+  const PointRun all{0, xs.size()};
+  std::vector<ZoneContactKeys> keys;
+  for (double kappa : kappas) keys.push_back(zone_contact_keys(kappa, z, xs, ys, std::span(&all, 1), edges));
+  std::vector<ZoneFreeLengths> lengths(kappas.size());
+  free_lengths_from_keys(kappas, z, keys, lengths);
+  int clear = 0;
+  for (std::size_t i = 0; i < kappas.size(); ++i) {
+    const ZoneFreeLengths alone = free_lengths(kappas[i], z, xs, ys, edges);
+    EXPECT_EQ(lengths[i].collision, alone.collision) << "kappa " << kappas[i];
+    EXPECT_EQ(lengths[i].warning, alone.warning) << "kappa " << kappas[i];
+    clear += alone.collision == z.collision.length;
+  }
+  EXPECT_GT(clear, 0);                                  // some tentacles are clear
+  EXPECT_LT(clear, static_cast<int>(kappas.size()));  // and some are not
+}
+
 TEST(ZonesStraight, WallAlongsideIsClearUntilItNarrows) {
   EXPECT_EQ(free_length(0.0, kBand, Segment{{-1.0, 0.3}, {5.0, 0.3}}), kBand.length);
   // A wall closing in from y = 0.5 at x = 0 to y = 0 at x = 1 meets the band at x = 0.5.

@@ -70,7 +70,7 @@ class StateBuilder {
   void scan_to_points(std::span<const float> ranges, std::span<float> sector_min);
   std::vector<float> reference_reach() const;
   void find_point_runs();
-  ZoneFreeLengths reference_free_lengths(int tentacle) const;
+  void update_reference_free_lengths();  // contact_keys_ and reference_lengths_ from the last scan
   void collect_near_edges(const GlobalPath& path, const Pose2& pose);
 
   StateSpec spec_;
@@ -84,6 +84,10 @@ class StateBuilder {
   std::vector<PointRun> point_runs_;
   std::vector<int> point_run_count_;
   int runs_per_tentacle_ = 0;
+  // Per reference tentacle, both zones' first contacts in the last scan and
+  // their free lengths (before any build: clear).
+  std::vector<ZoneContactKeys> contact_keys_;
+  std::vector<ZoneFreeLengths> reference_lengths_;
   std::vector<float> beam_cos_, beam_sin_;  // beam directions, body frame
   std::vector<int> sector_beams_;           // beams per sector (beam i is in sector i * sectors / beams)
   std::vector<int> sector_of_beam_;         // that sector, per beam

@@ -57,6 +57,23 @@ struct PointRun {
 ZoneFreeLengths free_lengths(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
                              std::span<const PointRun> runs, std::span<const Segment> edges);
 
+// free_lengths in two steps, for a caller with many tentacles: first each
+// zone's first contact as a key that orders contacts along its band (the x
+// of the contact on a straight band, a pseudo-angle around the turn centre
+// on an arc; +inf: no contact), then all tentacles' keys turned into lengths
+// in one pass (the arc tangents that takes vectorize over the tentacles).
+// free_lengths(...) equals free_lengths_from_keys of zone_contact_keys(...).
+struct ZoneContactKeys {
+  double collision = 0.0;
+  double warning = 0.0;
+};
+ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                                  std::span<const PointRun> runs, std::span<const Segment> edges);
+// lengths[i] from keys[i] of the tentacle with curvatures[i] (the three
+// spans have one size).
+void free_lengths_from_keys(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const ZoneContactKeys> keys,
+                            std::span<ZoneFreeLengths> lengths);
+
 // How far along the ray origin + t * direction (t >= 0, |direction| = 1, body
 // frame) the band of the tentacle with `curvature` reaches: the largest t
 // whose point lies in the band (its piece of annulus, or its rectangle when
