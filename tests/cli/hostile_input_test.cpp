@@ -254,9 +254,14 @@ TEST(HostilePush, VersionsAreBoundedAndNothingDeliveredIsNotSuccess) {
   for (const char* bad : {"9223372036854775808", "-1", "0", "1e9"})
     expect_refused(agv_exec({"push", model, "--key", key, "--domain", domain, "--version", bad, "--wait", "0"}), 2,
                    "--version: model version", std::string("--version ") + bad);
-  // (The version is the shipped model's own, from its metadata.)
+  // The version pushed is the model's own, from its metadata.
+  const std::string check = agv_exec({"onnx", "check", model}).out, field = "agv.model_version = ";
+  const std::size_t at = check.find(field);
+  ASSERT_NE(at, std::string::npos) << check;
+  const std::string version = check.substr(at + field.size(), check.find('\n', at) - at - field.size());
+  ASSERT_FALSE(version.empty());
   expect_refused(agv_exec({"push", model, "--key", key, "--domain", domain, "--wait", "0.5"}), 1,
-                 "0 of at least 1 vehicle(s) took agv_actor version ", "push to nobody");
+                 "0 of at least 1 vehicle(s) took agv_actor version " + version + " ", "push to nobody");
   EXPECT_EQ(agv_exec({"push", model, "--key", key, "--domain", domain, "--wait", "0", "--min-vehicles", "0"}).exit_code, 0)
       << "with --min-vehicles 0 a publish alone is enough";
 }
