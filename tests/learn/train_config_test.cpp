@@ -113,6 +113,18 @@ TEST(TrainConfig, TheScenesBelongToTheConfig) {
 
 // env.shield: training through the vehicle's shield is another run; off, a
 // checkpoint written before the key existed still resumes.
+TEST(TrainConfig, TheLateralCostIsARewardKeyAndBelongsToTheConfig) {
+  auto plain = parse_train_config("seed: 3\n", "p.yaml");
+  auto zero = parse_train_config("seed: 3\nreward:\n  lateral_cost: 0\n", "z.yaml");
+  auto priced = parse_train_config("seed: 3\nreward:\n  lateral_cost: 0.5\n", "l.yaml");
+  ASSERT_TRUE(plain.ok() && zero.ok() && priced.ok()) << priced.status().to_string();
+  EXPECT_DOUBLE_EQ(priced->reward.lateral_cost, 0.5);
+  EXPECT_EQ(plain->describe(), zero->describe());  // a checkpoint of a run before the key resumes
+  EXPECT_NE(plain->describe(), priced->describe());
+  expect_refused("reward:\n  lateral_cost: -1\n", "reward.lateral_cost");
+  expect_refused("reward:\n  lateral: 0.5\n", "unknown key");
+}
+
 TEST(TrainConfig, TrainingThroughTheShieldBelongsToTheConfig) {
   auto plain = parse_train_config("seed: 3\n", "p.yaml");
   auto shielded = parse_train_config("seed: 3\nenv:\n  shield: true\n", "s.yaml");

@@ -122,6 +122,24 @@ TEST(Environment, EveryStoppedStepCostsTheWaitingCost) {
   EXPECT_GT(driving.reward.total(), 0.0);
 }
 
+// r^l: each step costs lateral_cost times the distance from the path as a
+// share of the half aisle (2 m wide here), at most lateral_cost; off by default.
+TEST(Environment, EveryStepOffThePathCostsItsShareOfTheHalfAisle) {
+  for (const double start_y : {0.0, 0.25, -0.5, 0.75}) {
+    Scenario s = straight_aisle();
+    s.start = {0, start_y, 0};
+    EnvConfig cfg;
+    cfg.reward.lateral_cost = 2.0;
+    auto env = Environment::create(s, cfg);
+    ASSERT_TRUE(env.ok());
+    const StepResult r = env->step(0.0, 0.5);  // straight on, parallel to the path
+    EXPECT_NEAR(r.reward.lateral, -2.0 * std::min(1.0, std::abs(start_y) / 1.0), 1e-9) << start_y;
+    auto plain = Environment::create(s, {});
+    ASSERT_TRUE(plain.ok());
+    EXPECT_EQ(plain->step(0.0, 0.5).reward.lateral, 0.0);
+  }
+}
+
 TEST(Environment, ZoneClassesFollowEquation4) {
   Scenario s = straight_aisle();
   s.obstacles = {{{3.0, 0.0}, 0.3, {}}};

@@ -3,7 +3,7 @@
 namespace agv::cli {
 
 nlohmann::json to_json(const sim::RewardTerms& r) {
-  return {{"tangent", r.tangent}, {"normal", r.normal}, {"collision", r.collision}, {"zone", r.zone}, {"wait", r.wait}, {"total", r.total()}};
+  return {{"tangent", r.tangent}, {"normal", r.normal}, {"collision", r.collision}, {"zone", r.zone}, {"wait", r.wait}, {"lateral", r.lateral}, {"total", r.total()}};
 }
 
 nlohmann::json to_json(const eval::EpisodeRecord& rec, bool with_trajectory) {

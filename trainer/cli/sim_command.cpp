@@ -78,8 +78,9 @@ int run_sim(const SimArgs& a) {
     std::printf("scenario %s, policy %s: %s after %d steps", scenario->name.c_str(), policy->name().c_str(),
                 sim::to_string(rec.outcome), rec.steps);
     if (rec.contact) std::printf(" (%s at x=%.3f y=%.3f)", rec.contact->with.c_str(), rec.contact->at.x, rec.contact->at.y);
-    std::printf("\nreward: tangent %.2f  normal %.2f  collision %.2f  zone %.2f  wait %.2f  total %.2f\n",
-                rec.reward.tangent, rec.reward.normal, rec.reward.collision, rec.reward.zone, rec.reward.wait, rec.reward.total());
+    std::printf("\nreward: tangent %.2f  normal %.2f  collision %.2f  zone %.2f  wait %.2f  lateral %.2f  total %.2f\n",
+                rec.reward.tangent, rec.reward.normal, rec.reward.collision, rec.reward.zone, rec.reward.wait, rec.reward.lateral,
+                rec.reward.total());
     if (!a.png.empty()) std::printf("picture: %s\n", a.png.c_str());
     if (!a.video.empty()) std::printf("video: %s (%zu frames at 10 per second)\n", a.video.c_str(), rec.frames.size());
   }

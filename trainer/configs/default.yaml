@@ -32,13 +32,14 @@ env:
   #   - {weight: 1, moving_probability: 0.5, crossing_probability: 0.5}
   #   - {weight: 1, obstacles_min: 0, other_agvs: 2, other_agv_planners: [self], same_way_probability: 0.5}
 
-reward:                  # eq. (3) R = r^q + r^n + r^c + r^D, plus a waiting cost r^w (sim/reward.hpp)
+reward:                  # eq. (3) R = r^q + r^n + r^c + r^D, plus costs for waiting r^w, the shield r^s, the lateral offset r^l (sim/reward.hpp)
   tangent: 1.0           # w of r^q, progress along the path
   normal: 1.0            # w of r^n, change of the distance to the path
   collision: -100.0      # r^c
   zone: 1.0              # w of r^D, eq. (4)
   stop_cost: 0.5         # r^w per stopped step; 0 = eq. (3) as printed, which trains a policy to stand in front of obstacles
   shield_cost: 0.0       # r^s per step the shield changed the action (needs env.shield: true)
+  lateral_cost: 0.0      # r^l per step at the aisle's edge, linear in the distance from the path (0 on it)
 
 learner:
   actor_hidden: [128, 128]

@@ -45,6 +45,7 @@ std::string TrainConfig::describe() const {
     << reward.w_zone << "," << reward.stop_cost << ";state=v" << state_version;
   if (shield) o << ";shield=" << reward.shield_cost;  // only when on, so that earlier checkpoints resume
   if (shield && shield_share < 1.0) o << ",share=" << shield_share;
+  if (reward.lateral_cost != 0.0) o << ";lateral=" << reward.lateral_cost;  // likewise
   // The scenes and the validation only when they differ from the defaults,
   // so that checkpoints of default runs written before these keys resume.
   if (const std::string scenes = describe_scenes(scene_kinds()); scenes != describe_scenes(TrainConfig{}.scene_kinds()))
@@ -176,13 +177,14 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
       if (e.has("mixture")) c.mixture = read_mixture(e, c.scenarios, c.maps, path);
     }
     if (top.has("reward")) {
-      const config::Section r(top.child("reward"), "reward", path, {"tangent", "normal", "collision", "zone", "stop_cost", "shield_cost"});
+      const config::Section r(top.child("reward"), "reward", path, {"tangent", "normal", "collision", "zone", "stop_cost", "shield_cost", "lateral_cost"});
       r.number("tangent", c.reward.w_tangent, 0.0, 100.0);
       r.number("normal", c.reward.w_normal, 0.0, 100.0);
       r.number("collision", c.reward.collision, -10000.0, 0.0);
       r.number("zone", c.reward.w_zone, 0.0, 100.0);
       r.number("stop_cost", c.reward.stop_cost, 0.0, 100.0);
       r.number("shield_cost", c.reward.shield_cost, 0.0, 100.0);
+      r.number("lateral_cost", c.reward.lateral_cost, 0.0, 100.0);
       if (c.reward.shield_cost > 0.0 && !c.shield)
         r.fail(r.child("shield_cost"), "reward.shield_cost", "prices the shield's interventions and needs env.shield: true");
     }

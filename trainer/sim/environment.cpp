@@ -304,6 +304,7 @@ StepResult Environment::step(double curvature, double speed) {
   const double full_step = cfg_.speed * cfg_.dt;
   r.reward.tangent = w.w_tangent * (p1.s - p0.s) / full_step;
   r.reward.normal = -w.w_normal * (std::abs(p1.lateral) - std::abs(p0.lateral)) / full_step;
+  r.reward.lateral = -w.lateral_cost * std::min(1.0, std::abs(p1.lateral) / (0.5 * path_.aisle_width()));
 
   auto at_fault = [&](Vec2 other) { return moved_towards(before.position(), pose_.position(), speed, other); };
   auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with, bool fault) {

@@ -17,6 +17,10 @@
 //        shield changed the action, in training through the shield
 //        (env.shield, learn/collector.hpp): the policy learns to choose what
 //        the shield lets through instead of leaving safety to it.
+//   r^l  not in the paper: -lateral_cost * min(1, |d_n| / (W/2)) per step, the
+//        distance from the path as a share of the half aisle: r^n only prices
+//        moving away from the path, so a policy that stays off it after an
+//        obstacle pays nothing (the paper claims less deviation than a rule).
 // The scaling by v dt keeps r^q and r^n comparable to r^D whatever the speed.
 namespace agv::sim {
 
@@ -27,6 +31,7 @@ struct RewardConfig {
   double w_zone = 1.0;
   double stop_cost = 0.5;  // r^w per stopped step (0 = the paper's eq. (3) as printed)
   double shield_cost = 0.0;  // r^s per step the shield intervened (with env.shield)
+  double lateral_cost = 0.0;  // r^l per step at the aisle's edge (0 on the path, linear in between)
 };
 
 struct RewardTerms {
@@ -36,9 +41,11 @@ struct RewardTerms {
   double zone = 0.0;       // r^D
   double wait = 0.0;       // r^w
   double shield = 0.0;     // r^s: set by the collector, which drives through the shield (the simulator has none)
-  double total() const { return tangent + normal + collision + zone + wait + shield; }
+  double lateral = 0.0;    // r^l
+  double total() const { return tangent + normal + collision + zone + wait + shield + lateral; }
   RewardTerms& operator+=(const RewardTerms& o) {
-    tangent += o.tangent, normal += o.normal, collision += o.collision, zone += o.zone, wait += o.wait, shield += o.shield;
+    tangent += o.tangent, normal += o.normal, collision += o.collision, zone += o.zone, wait += o.wait, shield += o.shield,
+        lateral += o.lateral;
     return *this;
   }
 };
@@ -51,7 +58,7 @@ struct RewardBounds {
 };
 inline RewardBounds reward_bounds(const RewardConfig& w) {
   const double motion = 1.5 * (w.w_tangent + w.w_normal);
-  return {w.collision - motion - 1.5 * w.w_zone - w.stop_cost - w.shield_cost, motion + w.w_zone};
+  return {w.collision - motion - 1.5 * w.w_zone - w.stop_cost - w.shield_cost - w.lateral_cost, motion + w.w_zone};
 }
 
 }  // namespace agv::sim
