@@ -91,6 +91,7 @@ if(AGV_BUILD_TRAINER)
 
   add_executable(agv_learn_tests
     learn/mlp_test.cpp
+    learn/gemm_avx512_test.cpp
     learn/replay_buffer_test.cpp
     learn/checkpoint_test.cpp
     learn/self_play_test.cpp

@@ -105,7 +105,7 @@ agv_folder(agv_viz viz
 
 # Learning algorithms only: MLP, Adam, replay, DDPG/TD3, collector, checkpoints.
 agv_folder(agv_learn learn
-  SOURCES learn/mlp.cpp learn/replay_buffer.cpp learn/ddpg.cpp learn/train_config.cpp learn/collector.cpp
+  SOURCES learn/mlp.cpp learn/gemm_avx512.cpp learn/replay_buffer.cpp learn/ddpg.cpp learn/train_config.cpp learn/collector.cpp
           learn/self_play.cpp learn/checkpoint.cpp
   PUBLIC agv_nn agv_sim agv_runtime
   PRIVATE agv_policies agv_config agv_files yaml-cpp Threads::Threads ${OPENBLAS_LIBRARY})

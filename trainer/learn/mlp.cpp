@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "learn/gemm_avx512.hpp"
+
 namespace agv::learn {
 namespace {
 
@@ -17,6 +19,10 @@ namespace {
 // layer) goes to Eigen: it is a GEMV or an outer product, and OpenBLAS's
 // packing costs more than it saves there. Measured on the learner bench
 // (DDPG, 2x128, batch 256, one core, an AVX2 Zen 3): 555 -> 640 updates/s.
+//
+// On a CPU with AVX-512 the products go to gemm_avx512 instead (whatever
+// kernels OpenBLAS chose for the process): measured in the section of the
+// README on the learner.
 //
 // Set up once: one thread, and freed memory kept in the process. A batch's
 // matrices (hundreds of KB each) are freed and allocated again every update;
@@ -46,6 +52,10 @@ void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c, bool accumulate
   if (!accumulate) {
     c.resize(m, n);
     c.setZero();
+  }
+  if (gemm_avx512_available()) {
+    gemm_avx512(ta, tb, m, n, k, a.data(), static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), c.data(), m);
+    return;
   }
   cblas_sgemm(CblasColMajor, ta ? CblasTrans : CblasNoTrans, tb ? CblasTrans : CblasNoTrans, m, n, k, 1.0f, a.data(),
               static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), 1.0f, c.data(), m);
