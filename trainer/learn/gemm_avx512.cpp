@@ -14,11 +14,11 @@ namespace agv::learn {
 namespace {
 
 // op(A) is packed in blocks of 16 rows (one 512-bit vector), each block k
-// columns of 16 floats; op(B) in blocks of 8 columns, each k rows of 8
-// floats: the kernel then reads both in order, one cache line after another.
-// Rows and columns past m and n are packed as zeros, so the kernel never
-// branches on the edges until it stores. Each copy runs along the source's
-// contiguous direction.
+// columns of 16 floats, and a transposed B in blocks of 8 columns, each k
+// rows of 8 floats: the kernel then reads them in order, one cache line
+// after another. Rows and columns past m and n are packed as zeros, so the
+// kernel never branches on the edges until it stores. Each copy runs along
+// the source's contiguous direction.
 constexpr int kRows = 16;
 constexpr int kCols = 8;
 
