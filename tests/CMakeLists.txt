@@ -27,6 +27,11 @@ if(AGV_BUILD_TRAINER)
                                                Threads::Threads)
   gtest_discover_tests(agv_onnx_tests)
 
+  # ctest runs tests side by side, and two DDS tests on one domain hear each
+  # other (a push of one reaching the other's vehicle failed a CI run). So each
+  # picks its domain from its own range: agv_dds_tests 1-100, agv_ros2_tests
+  # 101-110, hot_push_test.sh 111-130, remote_workers_test.sh 131-150,
+  # dds_security_test.sh 151-170, the hostile push test 171-199.
   add_executable(agv_dds_tests dds/dds_test.cpp dds/experience_guard_test.cpp)
   target_link_libraries(agv_dds_tests PRIVATE agv_runtime_dds agv_export agv_net onnx_proto GTest::gtest_main)
   target_compile_definitions(agv_dds_tests PRIVATE AGV_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto")

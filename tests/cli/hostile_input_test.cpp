@@ -250,7 +250,7 @@ TEST(HostilePush, VersionsAreBoundedAndNothingDeliveredIsNotSuccess) {
   const fs::path d = fresh("push");
   ASSERT_EQ(agv_exec({"keygen", "--out", (d / "k").string()}).exit_code, 0);
   const std::string model = std::string(AGV_TEST_SRC) + "/../models/agv_actor.onnx", key = (d / "k.key").string();
-  const std::string domain = std::to_string(150 + getpid() % 50);  // no vehicle listens there
+  const std::string domain = std::to_string(171 + getpid() % 29);  // its own range (tests/CMakeLists.txt): no vehicle listens there
   for (const char* bad : {"9223372036854775808", "-1", "0", "1e9"})
     expect_refused(agv_exec({"push", model, "--key", key, "--domain", domain, "--version", bad, "--wait", "0"}), 2,
                    "--version: model version", std::string("--version ") + bad);

@@ -242,7 +242,9 @@ struct DdsFixture : ::testing::Test {
   dds_domainid_t domain = 0;
   void SetUp() override {
     setenv("CYCLONEDDS_URI", "file://" AGV_PROTO_DIR "/cyclonedds-loopback.xml", 1);
-    domain = static_cast<dds_domainid_t>(1 + (getpid() * 7 + ++counter * 13) % 200);
+    // Domains 1-100 (tests/CMakeLists.txt gives each DDS test its own range:
+    // ctest runs them side by side).
+    domain = static_cast<dds_domainid_t>(1 + (getpid() * 7 + ++counter * 13) % 100);
   }
   static inline int counter = 0;
 };

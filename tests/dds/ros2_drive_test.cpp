@@ -133,7 +133,7 @@ struct Robot {
 
 TEST(Ros2Drive, ARobotSpeakingOnlyRos2TypesPassesTheObstacleAndStopsWhenItsScansGoStale) {
   setenv("CYCLONEDDS_URI", "file://" AGV_PROTO_DIR "/cyclonedds-loopback.xml", 1);
-  const int domain = 1 + (getpid() * 11) % 200;
+  const int domain = 101 + (getpid() * 11) % 10;  // its own range (tests/CMakeLists.txt)
   auto sc = sim::parse_scenario("aisle_width: 2.0\npath: [[0, 0], [14, 0]]\nstart: {x: 0.5, y: 0}\nobstacles:\n  - {x: 3.0, y: -0.35, r: 0.45}\n");
   ASSERT_TRUE(sc.ok());
   auto env = sim::Environment::create(*sc, {});

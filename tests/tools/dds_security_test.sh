@@ -8,7 +8,7 @@ work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 bash "$src/scripts/dds-security" "$work/sec" trainer vehicle-1 >/dev/null 2>&1
 "$agv" keygen --out "$work/k" >/dev/null
-domain=$(( (RANDOM % 200) + 1 ))
+domain=$(( (RANDOM % 20) + 151 ))  # its own range (tests/CMakeLists.txt)
 plain="file://$src/proto/cyclonedds-loopback.xml"
 # The shipped model renumbered (vehicles only take versions above their own),
 # before the vehicles start: stamping drives 40 validation scenes (slow under ASan).

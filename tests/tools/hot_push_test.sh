@@ -8,7 +8,7 @@ agv="$1"; src="$2"; make_actor="$3"
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 export CYCLONEDDS_URI="file://$src/proto/cyclonedds-loopback.xml"
-domain=$(( (RANDOM % 200) + 1 ))
+domain=$(( (RANDOM % 20) + 111 ))  # its own range (tests/CMakeLists.txt)
 "$agv" keygen --out "$work/trainer" >/dev/null
 "$agv" keygen --out "$work/intruder" >/dev/null
 "$make_actor" "$work/start.onnx"

@@ -9,7 +9,7 @@ agv="$1"; src="$2"
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 export CYCLONEDDS_URI="file://$src/proto/cyclonedds-loopback.xml"
-domain=$(( (RANDOM % 200) + 1 ))
+domain=$(( (RANDOM % 20) + 131 ))  # its own range (tests/CMakeLists.txt)
 cfg="$src/tests/learn/tiny.yaml"
 "$agv" keygen --out "$work/k" >/dev/null
 for w in 1 2 3; do
