@@ -47,12 +47,14 @@ std::optional<Interval> clip_segment_to_box(Vec2 a, Vec2 b, const Box& box) {
   return Interval{t0, t1};
 }
 
-double distance_to_segment(Vec2 p, const Segment& s) {
+Vec2 closest_point_on_segment(Vec2 p, const Segment& s) {
   const Vec2 d = s.b - s.a;
   const double len2 = norm2(d);
   const double t = len2 > 0 ? std::clamp(dot(p - s.a, d) / len2, 0.0, 1.0) : 0.0;
-  return norm(p - (s.a + t * d));
+  return s.a + t * d;
 }
+
+double distance_to_segment(Vec2 p, const Segment& s) { return norm(p - closest_point_on_segment(p, s)); }
 
 bool circle_overlaps_box(const Circle& c, const Box& box) {
   const double nx = std::clamp(c.center.x, box.x_min, box.x_max);

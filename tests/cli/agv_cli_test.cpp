@@ -230,12 +230,12 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
   std::string header;
   std::getline(in, header);
   ASSERT_EQ(header, "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
-                    "agents_driven,agents_arrived,agents_at_fault");
+                    "agents_driven,agents_arrived,agents_at_fault,contact_bearing_deg,speed_at_contact_mps");
   std::map<std::string, int> successes, rows;
   std::vector<std::vector<std::string>> lines;
   for (std::string line; std::getline(in, line);) {
     const auto f = csv_fields(line);
-    ASSERT_EQ(f.size(), 16u) << line;
+    ASSERT_EQ(f.size(), 18u) << line;
     EXPECT_EQ(f[13], "1") << "random-dynamic has one AGV that drives itself: " << line;
     EXPECT_LE(std::stoi(f[14]), 1) << line;
     EXPECT_LE(std::stoi(f[15]), 1) << line;
@@ -243,6 +243,13 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
     EXPECT_EQ(f[2], std::to_string(rows[f[1]]++)) << "episodes in scenario order: " << line;
     EXPECT_TRUE(f[4] == "success" || f[4] == "collision" || f[4] == "edge" || f[4] == "timeout") << line;
     EXPECT_EQ(f[4] == "collision" || f[4] == "edge", !f[5].empty()) << "a contact is named exactly when one ended the episode: " << line;
+    EXPECT_EQ(f[5].empty(), f[16].empty() && f[17].empty()) << "a contact has its bearing and the ego's speed: " << line;
+    if (!f[16].empty()) {
+      EXPECT_LE(std::abs(std::stod(f[16])), 180.0) << line;
+      if (f[6] == "1") {
+        EXPECT_NE(std::stod(f[17]), 0.0) << "a standing AGV is never at fault: " << line;
+      }
+    }
     successes[f[1]] += f[4] == "success";
     lines.push_back(f);
   }

@@ -75,9 +75,17 @@ TEST(ObstacleMotion, AContactIsTheEgosFaultOnlyWhenItDroveIntoIt) {
   const auto walker = contact_when_driven(head + "  - {x: 1, y: 0.9, r: 0.3, path: [[1, -0.9]], speed: 1.0}\n", 0.0, 20);
   ASSERT_TRUE(walker.has_value()) << "the person walks into the standing AGV";
   EXPECT_FALSE(walker->ego_at_fault);
+  EXPECT_NEAR(walker->bearing, M_PI / 2, 0.05) << "it came from the AGV's left";
+  EXPECT_EQ(walker->ego_speed, 0.0);
   const auto pallet = contact_when_driven(head + "  - {x: 2.5, y: 0, r: 0.3}\n", 0.5, 40);
   ASSERT_TRUE(pallet.has_value()) << "the AGV drives straight at the pallet";
   EXPECT_TRUE(pallet->ego_at_fault);
+  EXPECT_NEAR(pallet->bearing, 0.0, 1e-9) << "dead ahead";
+  EXPECT_EQ(pallet->ego_speed, 0.5);
+  const auto from_right_rear = contact_when_driven(head + "  - {x: 0.6, y: -0.9, r: 0.3, path: [[0.6, 0.9]], speed: 1.0}\n", 0.0, 20);
+  ASSERT_TRUE(from_right_rear.has_value());
+  EXPECT_LT(from_right_rear->bearing, -M_PI / 2) << "behind the AGV's right flank";
+  EXPECT_GT(from_right_rear->bearing, -M_PI);
 }
 
 // Backing up: the ego reverses along its heading, under its rear safety

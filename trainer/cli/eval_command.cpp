@@ -35,6 +35,13 @@ struct EvalArgs {
 int fail(const Status& s) { return cli::fail("eval", s); }
 
 double json_number(double v) { return std::isfinite(v) ? v : -1.0; }  // JSON has no NaN: -1 = not applicable
+// A CSV field: empty where not applicable (a bearing of -1 degree is a value).
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 nlohmann::json summary_json(const eval::EvalSummary& s) {
   return {{"episodes", s.episodes},
@@ -83,14 +90,15 @@ std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenar
                          const std::vector<std::pair<std::string, std::vector<eval::EpisodeMetrics>>>& per_planner) {
   std::ostringstream csv;
   csv << "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
-         "agents_driven,agents_arrived,agents_at_fault\n";
+         "agents_driven,agents_arrived,agents_at_fault,contact_bearing_deg,speed_at_contact_mps\n";
   for (const auto& [planner, episodes] : per_planner)
     for (std::size_t i = 0; i < episodes.size(); ++i) {
       const eval::EpisodeMetrics& e = episodes[i];
       csv << csv_text(suite) << "," << planner << "," << i << "," << csv_text(scenarios[i].name) << "," << sim::to_string(e.outcome) << ","
           << csv_text(e.contact_with) << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
           << e.rms_lateral << "," << csv_text(e.nearest_at_end) << "," << json_number(e.gap_at_end) << "," << e.agents_driven << ","
-          << e.agents_arrived << "," << e.agents_at_fault << "\n";
+          << e.agents_arrived << "," << e.agents_at_fault << "," << csv_number(e.contact_bearing_deg) << "," << csv_number(e.speed_at_contact)
+          << "\n";
     }
   return csv.str();
 }

@@ -53,7 +53,11 @@ EpisodeMetrics measure(const sim::Environment& initial, const EpisodeRecord& rec
     const auto i = static_cast<std::size_t>(rec.contact->index);
     m.static_collision = i < obstacles.size() && !obstacles[i].motion.moves();
   }
-  if (rec.contact) m.contact_with = (m.static_collision || rec.contact->kind != sim::Contact::Kind::obstacle ? "" : "moving ") + rec.contact->with;
+  if (rec.contact) {
+    m.contact_with = (m.static_collision || rec.contact->kind != sim::Contact::Kind::obstacle ? "" : "moving ") + rec.contact->with;
+    m.contact_bearing_deg = rec.contact->bearing * 180.0 / M_PI;
+    m.speed_at_contact = rec.contact->ego_speed;
+  }
   m.at_fault_collision = rec.outcome == sim::Outcome::collision && rec.contact && rec.contact->ego_at_fault;
   m.agents_driven = rec.agents_driven, m.agents_arrived = rec.agents_arrived, m.agents_with_contact = rec.agents_with_contact;
   m.agents_at_fault = rec.agents_at_fault;

@@ -45,6 +45,8 @@ struct EpisodeMetrics {
   int agents_at_fault = 0;  // of those with a contact, the AGVs that caused one
   bool fleet_run = false;  // run with EpisodeOptions::fleet (the others ran on if the ego succeeded)
   std::string contact_with;  // what the ego touched first ("obstacle 2", "moving obstacle 1", "agv 0", "edge", "wall"), or empty
+  double contact_bearing_deg = NAN;  // where it lay from the ego's heading (sim::Contact::bearing), left > 0
+  double speed_at_contact = NAN;     // [m/s] the ego drove in the step of contact (< 0: backing, 0: standing)
   // What was nearest the ego when the episode ended, and how far (centre to
   // centre less an obstacle's radius): why a timeout stood still.
   std::string nearest_at_end;

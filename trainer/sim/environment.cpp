@@ -307,22 +307,25 @@ StepResult Environment::step(double curvature, double speed) {
   r.reward.lateral = -w.lateral_cost * std::min(1.0, std::abs(p1.lateral) / (0.5 * path_.aisle_width()));
 
   auto at_fault = [&](Vec2 other) { return moved_towards(before.position(), pose_.position(), speed, other); };
-  auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with, bool fault) {
+  auto contact = [&](Outcome o, Contact::Kind kind, int index, std::string with, bool fault, Vec2 other) {
     outcome_ = o;
-    contact_ = Contact{kind, index, std::move(with), pose_.position(), fault};
+    const Vec2 seen = to_body(pose_, other);
+    contact_ = Contact{kind, index, std::move(with), pose_.position(), fault, std::atan2(seen.y, seen.x), speed};
     r.reward.collision = w.collision;
   };
   for (std::size_t i = 0; i < circles_.size() && outcome_ == Outcome::running; ++i)
     if (overlaps(cfg_.body, pose_, circles_[i]))
       contact(Outcome::collision, Contact::Kind::obstacle, static_cast<int>(i), "obstacle " + std::to_string(i),
-              !obstacles_[i].motion.moves() || at_fault(circles_[i].center));
+              !obstacles_[i].motion.moves() || at_fault(circles_[i].center), circles_[i].center);
   for (std::size_t i = 0; i < agvs_.size() && outcome_ == Outcome::running; ++i)
     if (overlaps(cfg_.body, pose_, cfg_.body, agvs_[i].pose))
-      contact(Outcome::collision, Contact::Kind::agv, static_cast<int>(i), "agv " + std::to_string(i), at_fault(agvs_[i].pose.position()));
+      contact(Outcome::collision, Contact::Kind::agv, static_cast<int>(i), "agv " + std::to_string(i), at_fault(agvs_[i].pose.position()),
+              agvs_[i].pose.position());
   for (std::size_t i = 0; i < wall_count_ && outcome_ == Outcome::running; ++i)
     if (overlaps(cfg_.body, pose_, segments_[i])) {
-      if (map_) contact(Outcome::collision, Contact::Kind::wall, -1, "wall", true);
-      else contact(Outcome::edge, Contact::Kind::edge, -1, "edge", true);
+      const Vec2 nearest = closest_point_on_segment(pose_.position(), segments_[i]);
+      if (map_) contact(Outcome::collision, Contact::Kind::wall, -1, "wall", true, nearest);
+      else contact(Outcome::edge, Contact::Kind::edge, -1, "edge", true, nearest);
     }
 
   if (outcome_ == Outcome::running && completed(before)) outcome_ = Outcome::success;

@@ -55,6 +55,13 @@ struct Contact {
   // The ego's doing, unless it stood still or was moving away from what hit
   // it (a person walking into a waiting AGV is not the AGV's collision).
   bool ego_at_fault = true;
+  // Where what it met lay, seen from the ego at the first contact: its
+  // centre (an obstacle, an AGV) or its nearest point (an edge, a wall), as a
+  // bearing from the ego's heading [rad, (-pi, pi], left > 0]; and the speed
+  // the ego drove in that step [m/s, < 0 backing]. What a failure analysis
+  // asks first: hit from behind while waiting, or driven into head-on.
+  double bearing = 0.0;
+  double ego_speed = 0.0;
 };
 
 struct StepResult {

@@ -41,7 +41,8 @@ struct Interval {
 };
 std::optional<Interval> clip_segment_to_box(Vec2 a, Vec2 b, const Box& box);
 
-// Euclidean distance from p to the closed segment.
+// The point of the closed segment nearest p, and its Euclidean distance to p.
+Vec2 closest_point_on_segment(Vec2 p, const Segment& s);
 double distance_to_segment(Vec2 p, const Segment& s);
 
 // True when the closed disk and the closed box share a point.
