@@ -38,6 +38,19 @@ sim::Outcome stand_while_it_comes(const std::string& planner) {
   return r.outcome;
 }
 
+// What a timeout stood for: an AGV nose to nose is measured to its body, as
+// an obstacle to its rim, so it is named before the obstacle 0.1 m farther
+// off (measured to its centre it would lie 0.2 m beyond that obstacle).
+TEST(Agents, TheNearestAtTheEndIsMeasuredToAnotherAgvsBody) {
+  auto env = scene("obstacles:\n  - {x: 1.0, y: 0.9, r: 0.1}\n"
+                   "agvs:\n  - {start: {x: 2.0, y: 0, theta: 3.14159265}, path: [[2.0, 0], [0, 0]], speed: 0.5}\n");
+  ASSERT_TRUE(env.ok()) << env.status().to_string();
+  EpisodeMetrics m;
+  note_nearest_at_end(*env, m);
+  EXPECT_EQ(m.nearest_at_end, "agv 0");
+  EXPECT_NEAR(m.gap_at_end, 0.7, 1e-9) << "from the ego's centre to the other's front face";
+}
+
 TEST(Agents, ABlindAgvDrivesIntoAWaitingOneAReactiveOneDoesNot) {
   EXPECT_EQ(stand_while_it_comes("blind"), sim::Outcome::collision);
   EXPECT_EQ(stand_while_it_comes("tentacle-rule"), sim::Outcome::running);

@@ -98,8 +98,14 @@ void note_nearest_at_end(const sim::Environment& last, EpisodeMetrics& m) {
     const double gap = norm(o.circle.center - ego) - o.circle.radius;
     if (gap < best) best = gap, m.nearest_at_end = (o.motion.moves() ? "moving obstacle " : "obstacle ") + std::to_string(i);
   }
+  // To another AGV's body, as to an obstacle's rim: two AGVs nose to nose
+  // read 0.3 m (the ego's half length), not their centres' 0.6 m, so an AGV
+  // that blocks the ego is named before the obstacle beside it.
   for (std::size_t i = 0; i < last.other_agvs().size(); ++i) {
-    const double gap = norm(last.other_agvs()[i].pose.position() - ego);
+    const Pose2& other = last.other_agvs()[i].pose;
+    const sim::Footprint& body = last.config().body;  // every AGV's
+    double gap = contains(body.body_box(), to_body(other, ego)) ? 0.0 : std::numeric_limits<double>::infinity();
+    for (const Segment& side : body.sides(other)) gap = std::min(gap, distance_to_segment(ego, side));
     if (gap < best) best = gap, m.nearest_at_end = "agv " + std::to_string(i);
   }
   if (std::isfinite(best)) m.gap_at_end = best;
