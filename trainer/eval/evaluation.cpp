@@ -101,11 +101,10 @@ void note_nearest_at_end(const sim::Environment& last, EpisodeMetrics& m) {
   // To another AGV's body, as to an obstacle's rim: two AGVs nose to nose
   // read 0.3 m (the ego's half length), not their centres' 0.6 m, so an AGV
   // that blocks the ego is named before the obstacle beside it.
+  const Box body = last.config().body.body_box();  // every AGV's
   for (std::size_t i = 0; i < last.other_agvs().size(); ++i) {
-    const Pose2& other = last.other_agvs()[i].pose;
-    const sim::Footprint& body = last.config().body;  // every AGV's
-    double gap = contains(body.body_box(), to_body(other, ego)) ? 0.0 : std::numeric_limits<double>::infinity();
-    for (const Segment& side : body.sides(other)) gap = std::min(gap, distance_to_segment(ego, side));
+    const Vec2 q = to_body(last.other_agvs()[i].pose, ego);  // 0 inside the box, else to its nearest point
+    const double gap = norm(q - Vec2{std::clamp(q.x, body.x_min, body.x_max), std::clamp(q.y, body.y_min, body.y_max)});
     if (gap < best) best = gap, m.nearest_at_end = "agv " + std::to_string(i);
   }
   if (std::isfinite(best)) m.gap_at_end = best;

@@ -47,8 +47,8 @@ struct EpisodeMetrics {
   std::string contact_with;  // what the ego touched first ("obstacle 2", "moving obstacle 1", "agv 0", "edge", "wall"), or empty
   double contact_bearing_deg = NAN;  // where it lay from the ego's heading (sim::Contact::bearing), left > 0
   double speed_at_contact = NAN;     // [m/s] the ego drove in the step of contact (< 0: backing, 0: standing)
-  // What was nearest the ego when the episode ended, and how far (centre to
-  // centre less an obstacle's radius): why a timeout stood still.
+  // What was nearest the ego when the episode ended, and how far (from its
+  // centre to an obstacle's rim or another AGV's body): why a timeout stood still.
   std::string nearest_at_end;
   double gap_at_end = NAN;  // [m]
 };
