@@ -47,7 +47,7 @@ target_compile_definitions(agv_runtime PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 # -fno-trapping-math: nothing here installs floating-point trap handlers, and
 # without it GCC will not if-convert the branch-free selects in those loops.
 # Neither flag changes a computed value.
-target_compile_options(agv_runtime PRIVATE -fopenmp-simd -fno-trapping-math $<$<CONFIG:Release>:-O3>)
+target_compile_options(agv_runtime PRIVATE -fopenmp-simd -fno-trapping-math -fno-math-errno $<$<CONFIG:Release>:-O3>)
 
 find_package(Threads REQUIRED)
 add_subdirectory(dds)

@@ -63,21 +63,4 @@ bool circle_overlaps_box(const Circle& c, const Box& box) {
   return dx * dx + dy * dy <= c.radius * c.radius;
 }
 
-int segment_circle_crossings(const Segment& s, Vec2 center, double radius, Vec2* out) {
-  const Vec2 d = s.b - s.a;
-  const Vec2 f = s.a - center;
-  const double a = norm2(d);
-  if (a == 0.0) return 0;
-  const double b = dot(f, d);
-  const double c = norm2(f) - radius * radius;
-  const double disc = b * b - a * c;
-  if (disc < 0.0) return 0;
-  const double root = std::sqrt(disc);
-  int n = 0;
-  for (double t : {(-b - root) / a, (-b + root) / a}) {
-    if (t >= 0.0 && t <= 1.0 && (n == 0 || root > 0.0)) out[n++] = s.a + t * d;
-  }
-  return n;
-}
-
 }  // namespace agv

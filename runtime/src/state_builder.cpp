@@ -287,8 +287,9 @@ void StateBuilder::find_point_runs() {
 void StateBuilder::update_reference_free_lengths() {
   for (std::size_t t = 0; t < curvatures_.size(); ++t) {
     const std::span<const PointRun> runs(point_runs_.data() + t * runs_per_tentacle_, static_cast<std::size_t>(point_run_count_[t]));
-    contact_keys_[t] = zone_contact_keys(curvatures_[t], spec_.zones, xs_, ys_, runs, near_edges_);
+    contact_keys_[t] = zone_contact_keys(curvatures_[t], spec_.zones, xs_, ys_, runs, {});
   }
+  add_edge_contacts(curvatures_, spec_.zones, near_edges_, contact_keys_);
   free_lengths_from_keys(curvatures_, spec_.zones, contact_keys_, reference_lengths_);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace agv {
@@ -15,9 +16,26 @@ constexpr double kTwoPi = 2.0 * M_PI;
 // [0, 2pi), so minima can be taken without trigonometry.
 double pseudo_angle(double x, double y) {
   const double r = x / (std::abs(x) + std::abs(y) + 1e-300);
-  return y >= 0 ? 1.0 - r : 3.0 + r;
+  const double half = y >= 0 ? 1.0 : 3.0, side = y >= 0 ? -1.0 : 1.0;
+  return half + side * r;
 }
 double wrap_positive(double psi) { return psi < 0 ? psi + kTwoPi : psi; }
+// The pseudo-angle of p around the centre C = (0, radius) of a left turn,
+// counter-clockwise from the start point o = (0, 0).
+double turn_pseudo_angle(double radius, Vec2 p) { return pseudo_angle(radius - p.y, p.x); }
+
+// Whether this CPU runs the hot loops' AVX-512 clones: F with VL, DQ and BW,
+// which the masks of the edge pass need (F alone keeps it scalar).
+#define AGV_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw")))
+bool cpu_has_avx512() {
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+  return avx512;
+#else
+  return false;
+#endif
+}
 
 // atan(t) for |t| <= 1 without a library call, so that a loop over many
 // tentacles' keys vectorizes: |t| is moved next to the nearest of tan(j pi/8),
@@ -78,11 +96,6 @@ struct ArcBand {
     const Vec2 u = p - center;
     return std::atan2(u.x, -u.y);
   }
-  // The same angle as a pseudo-angle in [0, 4).
-  double pseudo_angle_of(Vec2 p) const {
-    const Vec2 u = p - center;
-    return pseudo_angle(-u.y, u.x);
-  }
   // Free length from the first angle in [0, 2pi) at which the band is touched.
   double length_from_angle(double psi, const Band& band) const {
     return psi > phi_max ? band.length : std::min(band.length, psi * radius);
@@ -135,37 +148,59 @@ double segment_straight(const Band& band, const Segment& s) {
   return std::min(s.a.x + clip->t0 * d.x, s.a.x + clip->t1 * d.x);
 }
 
-// The pseudo-angle of the first contact of the band with segment s, 0 when
-// it touches the band's rear cross-section (contact now), +inf for none.
-double segment_arc_key(const ArcBand& arc, const Segment& s) {
+// The lesser pseudo-angle (around C = (0, radius)) of the crossings of the
+// segment a + t d, t in [0, 1], with the circle of radius r about C, +inf for
+// none: |f + t d| = r for f = a - C, t = (-B -+ sqrt(B^2 - A (|f|^2 - r^2))) / A
+// with A = |d|^2, B = f.d, fa = |f|^2. Branch-free, as segment_arc_key.
+[[gnu::always_inline]] inline double circle_crossing_key(double radius, Vec2 a, Vec2 d, double A, double B, double fa, double r) {
   const double none = std::numeric_limits<double>::infinity();
-  // A segment wholly inside the inner circle or outside the outer one misses
-  // the annulus, and with it the band and its rear cross-section: most wall
-  // pieces of a turn, for most tentacles.
-  const double far2 = std::max(norm2(s.a - arc.center), norm2(s.b - arc.center));
-  if (far2 < arc.inner * arc.inner || distance_to_segment(arc.center, s) > arc.outer) return none;
-  // The band's rear cross-section (x = 0) touching the segment means contact now.
-  // (Its bounding box first: most wall pieces lie wholly ahead or behind.)
-  const Segment rear{{0.0, arc.radius - arc.outer}, {0.0, arc.radius - arc.inner}};
-  const bool spans_rear = std::min(s.a.x, s.b.x) <= 0.0 && std::max(s.a.x, s.b.x) >= 0.0 &&
-                          std::max(s.a.y, s.b.y) >= rear.a.y && std::min(s.a.y, s.b.y) <= rear.b.y;
-  if (spans_rear && clip_segment_to_box(s.a, s.b, Box{0.0, 0.0, rear.a.y, rear.b.y})) return 0.0;
-  // Seen from C the polar angle is monotone along a line, so the first angle of
-  // segment n annulus is at an endpoint inside the annulus or a crossing of
-  // the inner or outer circle. Candidates are compared by pseudo-angle.
-  double best = none;
-  auto consider = [&](Vec2 p) { best = std::min(best, arc.pseudo_angle_of(p)); };
-  for (Vec2 p : {s.a, s.b}) {
-    const double d2 = norm2(p - arc.center);
-    if (d2 >= arc.inner * arc.inner && d2 <= arc.outer * arc.outer) consider(p);
-  }
-  Vec2 crossing[2];
-  for (double radius_circle : {arc.inner, arc.outer}) {
-    if (radius_circle <= 0.0) continue;
-    const int count = segment_circle_crossings(s, arc.center, radius_circle, crossing);
-    for (int i = 0; i < count; ++i) consider(crossing[i]);
-  }
-  return best;
+  const double disc = B * B - A * (fa - r * r);
+  const bool real = (disc >= 0.0) & (A > 0.0) & (r > 0.0);
+  const double root = std::sqrt(real ? disc : 0.0);
+  const double t1 = (-B - root) / A, t2 = (-B + root) / A;
+  const double k1 = real & (t1 >= 0.0) & (t1 <= 1.0) ? turn_pseudo_angle(radius, a + t1 * d) : none;
+  const double k2 = real & (t2 >= 0.0) & (t2 <= 1.0) ? turn_pseudo_angle(radius, a + t2 * d) : none;
+  return std::min(k1, k2);
+}
+
+// Whether segment s lies wholly inside the inner circle or wholly outside
+// the outer one of the annulus [inner, outer] about C = (0, radius): then it
+// misses the band and its rear cross-section (a cheap test before the exact
+// one, for the many wall pieces of a turn that most tentacles never reach).
+bool misses_annulus(double radius, double inner, double outer, const Segment& s) {
+  const Vec2 center{0.0, radius};
+  const double far2 = std::max(norm2(s.a - center), norm2(s.b - center));
+  return far2 < inner * inner || distance_to_segment(center, s) > outer;
+}
+
+// The pseudo-angle of the first contact of a left-turning band (turn centre
+// C = (0, radius), annulus [inner, outer]) with the segment from a to b, 0
+// when it touches the band's rear cross-section (contact now), +inf for none.
+// Branch-free (every candidate is worked out and masked, nothing returns
+// early), so that a loop over many tentacles vectorizes (add_edge_contacts).
+// (Ends as coordinates: a struct that a vectorized loop's body holds is
+// kept in memory, which keeps the loop scalar.)
+[[gnu::always_inline]] inline double segment_arc_key(double radius, double inner, double outer, double ax, double ay, double bx,
+                                                     double by) {
+  const double none = std::numeric_limits<double>::infinity();
+  const Vec2 a{ax, ay}, b{bx, by}, d = b - a, f = a - Vec2{0.0, radius};
+  // The rear cross-section is x = 0 for y in [R - outer, R - inner]: where the
+  // segment crosses x = 0 (t_rear is inf or NaN when it runs parallel), or
+  // the segment lies on that line.
+  const double rear_lo = radius - outer, rear_hi = radius - inner;
+  const double t_rear = -a.x / d.x, y_rear = a.y + t_rear * d.y;
+  const bool crosses_rear = (t_rear >= 0.0) & (t_rear <= 1.0) & (y_rear >= rear_lo) & (y_rear <= rear_hi);
+  const bool on_rear = (d.x == 0.0) & (a.x == 0.0) & (std::max(a.y, b.y) >= rear_lo) & (std::min(a.y, b.y) <= rear_hi);
+  // Seen from C the polar angle is monotone along a line, so the first angle
+  // of segment n annulus is at an end inside the annulus or a crossing of the
+  // inner or outer circle. Candidates are compared by pseudo-angle.
+  const double inner2 = inner * inner, outer2 = outer * outer, fa = norm2(f), fb = norm2(b - Vec2{0.0, radius});
+  double best = (fa >= inner2) & (fa <= outer2) ? turn_pseudo_angle(radius, a) : none;
+  best = std::min(best, (fb >= inner2) & (fb <= outer2) ? turn_pseudo_angle(radius, b) : none);
+  const double A = norm2(d), B = dot(f, d);
+  best = std::min(best, circle_crossing_key(radius, a, d, A, B, fa, inner));
+  best = std::min(best, circle_crossing_key(radius, a, d, A, B, fa, outer));
+  return crosses_rear | on_rear ? 0.0 : best;
 }
 
 // One zone's first contact as a key that orders contacts along the band: the
@@ -180,19 +215,12 @@ struct ZoneKeys {
 
   ZoneKeys(double curvature, const Band& b)
       : straight(std::abs(curvature) < kStraight), arc(straight ? 1.0 : std::abs(curvature), b), band(b), bounds(band_bounds()) {}
-  double of(const Segment& mirrored) const { return straight ? segment_straight(band, mirrored) : segment_arc_key(arc, mirrored); }
-  double length(double key) const { return length_from_key(straight, arc.radius, band.length, key); }
-  // No contact of the band with the segment comes before this key, in either
-  // zone (a cheap bound to skip the exact test): its nearer end's x on a
-  // straight band; on an arc the lesser pseudo-angle of its ends, which
-  // bounds the whole segment's while it stays off the line x = 0 (psi wraps
-  // only there, on the ray from C through o; elsewhere the polar angle is
-  // monotone along a line).
-  double lower_bound(const Segment& m) const {
-    if (straight) return std::min(m.a.x, m.b.x);
-    if (std::min(m.a.x, m.b.x) <= 0.0 && std::max(m.a.x, m.b.x) >= 0.0) return 0.0;
-    return std::min(arc.pseudo_angle_of(m.a), arc.pseudo_angle_of(m.b));
+  double of(const Segment& m) const {
+    if (straight) return segment_straight(band, m);
+    if (misses_annulus(arc.radius, arc.inner, arc.outer, m)) return std::numeric_limits<double>::infinity();
+    return segment_arc_key(arc.radius, arc.inner, arc.outer, m.a.x, m.a.y, m.b.x, m.b.y);
   }
+  double length(double key) const { return length_from_key(straight, arc.radius, band.length, key); }
   // False only when the segment's bounding box misses the band's: then it
   // cannot touch the band (a cheap test before the exact one).
   bool may_touch(const Segment& m) const {
@@ -292,22 +320,146 @@ struct PointKeys {
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx512f"))) PointKeys point_keys_avx512(double curvature, const ZoneKeys& zs, const ZoneKeys& zb,
-                                                              std::span<const float> xs, std::span<const float> ys) {
+AGV_AVX512 PointKeys point_keys_avx512(double curvature, const ZoneKeys& zs, const ZoneKeys& zb, std::span<const float> xs,
+                                       std::span<const float> ys) {
   return point_keys_body(curvature, zs, zb, xs, ys);
 }
 #endif
 
-// The same pass compiled for AVX-512F too, taken when the CPU has it.
+// The same pass compiled for AVX-512 too, taken when the CPU has it.
 PointKeys point_keys(double curvature, const ZoneKeys& zs, const ZoneKeys& zb, std::span<const float> xs, std::span<const float> ys) {
 #if defined(__x86_64__)
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512) return point_keys_avx512(curvature, zs, zb, xs, ys);
+  if (cpu_has_avx512()) return point_keys_avx512(curvature, zs, zb, xs, ys);
 #endif
   return point_keys_body(curvature, zs, zb, xs, ys);
+}
+
+// The edges' part of the keys for a chunk of up to kLanes arc tentacles, one
+// lane each, laid out for loops that vectorize over the lanes. A lane that
+// holds no arc (a straight band, or past the chunk's end) has an empty box:
+// no edge touches it here.
+constexpr int kLanes = 16;
+constexpr int kOneByOne = 4;  // an edge that at most this many lanes need is tested lane by lane
+struct EdgeLanes {
+  double sign[kLanes];  // -1: a right turn, mirrored in y
+  double radius[kLanes], inner_s[kLanes], outer_s[kLanes], inner_b[kLanes], outer_b[kLanes];
+  double x_min[kLanes], x_max[kLanes], y_min[kLanes], y_max[kLanes];  // D_b's bounds (left-turn frame)
+  double key_s[kLanes], key_b[kLanes];
+  // The edge under test may lower lane l's keys. (64-bit, as the doubles:
+  // a narrower mask keeps the AVX-512 loops scalar.)
+  std::int64_t need[kLanes];
+
+  // False only when the box of the edge from (ax, ay) to (bx, by) (lane l's
+  // left-turn frame) misses D_b's: then it touches neither zone.
+  bool may_touch(int l, double ax, double ay, double bx, double by) const {
+    return (std::max(ax, bx) >= x_min[l]) & (std::min(ax, bx) <= x_max[l]) & (std::max(ay, by) >= y_min[l]) &
+           (std::min(ay, by) <= y_max[l]);
+  }
+};
+
+[[gnu::always_inline]] inline void edge_pass_body(EdgeLanes& L, std::span<const Segment> edges) {
+  for (const Segment& e : edges) {
+    // First whether any lane needs the exact test: the edge's box meets D_b's
+    // and the lesser pseudo-angle of its ends (which bounds the whole
+    // segment's while it stays off the line x = 0: psi wraps only there, on
+    // the ray from C through o) comes before both zones' first contact so
+    // far. Most edges of a long path need none.
+    const double ax = e.a.x, bx = e.b.x;
+    const double off_start = (std::min(ax, bx) <= 0.0) & (std::max(ax, bx) >= 0.0) ? 0.0 : 1.0;
+    // (The boxes alone first: no division, and most edges of a turn miss them all.)
+    std::int64_t touched = 0;
+#pragma omp simd reduction(+ : touched)
+    for (int l = 0; l < kLanes; ++l) touched += L.may_touch(l, ax, L.sign[l] * e.a.y, bx, L.sign[l] * e.b.y) ? 1 : 0;
+    if (touched == 0) continue;
+    std::int64_t needed = 0;
+#pragma omp simd reduction(+ : needed)
+    for (int l = 0; l < kLanes; ++l) {
+      const double ay = L.sign[l] * e.a.y, by = L.sign[l] * e.b.y;  // mirrored for a right turn
+      const double bound = off_start * std::min(pseudo_angle(L.radius[l] - ay, ax), pseudo_angle(L.radius[l] - by, bx));
+      L.need[l] = L.may_touch(l, ax, ay, bx, by) & (bound < std::max(L.key_s[l], L.key_b[l])) ? 1 : 0;
+      needed += L.need[l];
+    }
+    // A few lanes one by one (D_s only where D_b's contact comes before D_s's
+    // first so far: D_s lies inside D_b), many all at once.
+    if (needed <= kOneByOne) {
+      for (int l = 0; needed > 0 && l < kLanes; ++l) {
+        if (!L.need[l]) continue;
+        const double ay = L.sign[l] * e.a.y, by = L.sign[l] * e.b.y;
+        if (misses_annulus(L.radius[l], L.inner_b[l], L.outer_b[l], {{ax, ay}, {bx, by}})) continue;
+        const double key_b = segment_arc_key(L.radius[l], L.inner_b[l], L.outer_b[l], ax, ay, bx, by);
+        L.key_b[l] = std::min(L.key_b[l], key_b);
+        if (key_b < L.key_s[l])
+          L.key_s[l] = std::min(L.key_s[l], segment_arc_key(L.radius[l], L.inner_s[l], L.outer_s[l], ax, ay, bx, by));
+      }
+      continue;
+    }
+#pragma omp simd
+    for (int l = 0; l < kLanes; ++l) {
+      const double ay = L.sign[l] * e.a.y, by = L.sign[l] * e.b.y;
+      const double key_s = segment_arc_key(L.radius[l], L.inner_s[l], L.outer_s[l], ax, ay, bx, by);
+      const double key_b = segment_arc_key(L.radius[l], L.inner_b[l], L.outer_b[l], ax, ay, bx, by);
+      L.key_s[l] = L.need[l] ? std::min(L.key_s[l], key_s) : L.key_s[l];
+      L.key_b[l] = L.need[l] ? std::min(L.key_b[l], key_b) : L.key_b[l];
+    }
+  }
+}
+
+#if defined(__x86_64__)
+AGV_AVX512 void edge_pass_avx512(EdgeLanes& lanes, std::span<const Segment> edges) { edge_pass_body(lanes, edges); }
+#endif
+
+void edge_pass(EdgeLanes& lanes, std::span<const Segment> edges) {
+#if defined(__x86_64__)
+  if (cpu_has_avx512()) return edge_pass_avx512(lanes, edges);
+#endif
+  edge_pass_body(lanes, edges);
+}
+
+// A straight band's edge contacts, edge by edge: a contact's key is its x, so
+// an edge whose nearer end lies beyond both first contacts so far changes
+// neither (the max: a miss keys as the band's length, so D_s's key can be
+// short of D_b's), and D_s, inside D_b, is touched no earlier than D_b.
+void add_straight_edge_contacts(const ZoneConfig& zones, std::span<const Segment> edges, ZoneContactKeys& key) {
+  const ZoneKeys s(0.0, zones.collision), b(0.0, zones.warning);
+  for (const Segment& e : edges) {
+    if (!b.may_touch(e) || std::min(e.a.x, e.b.x) >= std::max(key.collision, key.warning)) continue;
+    const double warning = b.of(e);
+    key.warning = std::min(key.warning, warning);
+    if (warning < key.collision) key.collision = std::min(key.collision, s.of(e));
+  }
 }
 
 }  // namespace
+
+void add_edge_contacts(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const Segment> edges,
+                       std::span<ZoneContactKeys> keys) {
+  const std::size_t n = std::min(curvatures.size(), keys.size());
+  if (edges.empty()) return;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t first = 0; first < n; first += kLanes) {
+    EdgeLanes lanes;
+    for (int l = 0; l < kLanes; ++l) {
+      const std::size_t t = first + static_cast<std::size_t>(l);
+      const double curvature = t < n ? curvatures[t] : 0.0;
+      const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
+      const bool arc = t < n && !b.straight;
+      lanes.sign[l] = curvature < 0 ? -1.0 : 1.0;
+      lanes.radius[l] = b.arc.radius;
+      lanes.inner_s[l] = s.arc.inner, lanes.outer_s[l] = s.arc.outer;
+      lanes.inner_b[l] = b.arc.inner, lanes.outer_b[l] = b.arc.outer;
+      lanes.x_min[l] = arc ? b.bounds.x_min : inf, lanes.x_max[l] = b.bounds.x_max;
+      lanes.y_min[l] = b.bounds.y_min, lanes.y_max[l] = b.bounds.y_max;
+      lanes.key_s[l] = t < n ? keys[t].collision : inf;
+      lanes.key_b[l] = t < n ? keys[t].warning : inf;
+    }
+    edge_pass(lanes, edges);
+    for (int l = 0; l < kLanes && first + static_cast<std::size_t>(l) < n; ++l) {
+      const std::size_t t = first + static_cast<std::size_t>(l);
+      if (std::abs(curvatures[t]) >= kStraight) keys[t] = {lanes.key_s[l], lanes.key_b[l]};
+      else add_straight_edge_contacts(zones, edges, keys[t]);
+    }
+  }
+}
 
 ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
                                   std::span<const PointRun> runs, std::span<const Segment> edges) {
@@ -319,20 +471,9 @@ ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std
     key_s = std::min(key_s, static_cast<double>(points.collision));
     key_b = std::min(key_b, static_cast<double>(points.warning));
   }
-  for (const Segment& e : edges) {
-    const Segment m{mirror_if_right(curvature, e.a), mirror_if_right(curvature, e.b)};
-    if (!b.may_touch(m)) continue;  // nor D_s, which lies inside D_b
-    // Nothing of it comes before either zone's first contact so far. (The max:
-    // a straight band's miss keys as its length, so D_s's key can be short of D_b's.)
-    if (b.lower_bound(m) >= std::max(key_s, key_b)) continue;
-    // D_s lies inside D_b (ZoneConfig::validate), so an edge touches D_s no
-    // earlier than D_b: one whose D_b contact is no earlier than the first
-    // D_s contact so far changes neither, and most edges are such.
-    const double warning = b.of(m);
-    key_b = std::min(key_b, warning);
-    if (warning < key_s) key_s = std::min(key_s, s.of(m));
-  }
-  return {key_s, key_b};
+  ZoneContactKeys keys{key_s, key_b};
+  add_edge_contacts(std::span(&curvature, 1), zones, edges, std::span(&keys, 1));
+  return keys;
 }
 
 void free_lengths_from_keys(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const ZoneContactKeys> keys,

@@ -63,16 +63,6 @@ TEST(CircleOverlapsBox, CornerContactIsExact) {
   EXPECT_FALSE(circle_overlaps_box({{1.5, 0}, 0.49}, box));
 }
 
-TEST(SegmentCircleCrossings, CountsAndPlacesCrossings) {
-  Vec2 out[2];
-  EXPECT_EQ(segment_circle_crossings({{-2, 0}, {2, 0}}, {0, 0}, 1.0, out), 2);
-  EXPECT_NEAR(out[0].x, -1.0, 1e-12);
-  EXPECT_NEAR(out[1].x, 1.0, 1e-12);
-  EXPECT_EQ(segment_circle_crossings({{0, 0}, {2, 0}}, {0, 0}, 1.0, out), 1);
-  EXPECT_NEAR(out[0].x, 1.0, 1e-12);
-  EXPECT_EQ(segment_circle_crossings({{-2, 2}, {2, 2}}, {0, 0}, 1.0, out), 0);
-}
-
 TEST(DistanceToSegment, ClampsToTheEnds) {
   const Segment s{{0, 0}, {2, 0}};
   EXPECT_DOUBLE_EQ(distance_to_segment({1, 1}, s), 1.0);

@@ -136,6 +136,47 @@ TEST(ZonesProperty, LengthsFromKeysInOnePassEqualEachTentacleAlone) {
   EXPECT_LT(clear, static_cast<int>(kappas.size()));  // and some are not
 }
 
+// The edges' keys of many tentacles at once (lanes of a vectorized pass,
+// chunks of sixteen, edges tested lane by lane where few tentacles need them
+// and all at once where many do) give each tentacle's own free length
+// against each edge: walls alongside that every band of one side reaches,
+// pieces across, short pieces anywhere, straight and turning tentacles, more
+// of them than one chunk holds.
+TEST(ZonesProperty, EdgeContactsOfManyTentaclesAtOnceEqualEachTentacleAlone) {
+  std::mt19937 gen(13);
+  std::uniform_real_distribution<double> u(-3.5, 3.5), side(0.2, 1.2);
+  const ZoneConfig z;
+  const TentacleFamily family{0.5, 1.6, 15};
+  std::vector<double> kappas{0.0, 1e-12, 3.0, -3.0, 0.05};
+  for (int k = 0; k < family.n; ++k) kappas.push_back(family.curvature(k));
+  const double inf = std::numeric_limits<double>::infinity();
+  int contacts = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Segment> edges;
+    const double left = side(gen), right = -side(gen);
+    edges.push_back({{-2.0, left}, {6.0, left + 0.2 * u(gen) / 3.5}});  // walls from behind to ahead
+    edges.push_back({{-2.0, right}, {6.0, right}});
+    edges.push_back({{u(gen), u(gen)}, {u(gen), u(gen)}});  // anywhere, any length
+    const Vec2 at{std::abs(u(gen)), u(gen)};
+    edges.push_back({at, at + Vec2{0.1, 0.05}});  // a short piece
+    std::vector<ZoneContactKeys> keys(kappas.size(), ZoneContactKeys{inf, inf});
+    add_edge_contacts(kappas, z, edges, keys);
+    std::vector<ZoneFreeLengths> lengths(kappas.size());
+    free_lengths_from_keys(kappas, z, keys, lengths);
+    for (std::size_t i = 0; i < kappas.size(); ++i) {
+      double want_s = z.collision.length, want_b = z.warning.length;
+      for (const Segment& e : edges) {
+        want_s = std::min(want_s, free_length(kappas[i], z.collision, e));
+        want_b = std::min(want_b, free_length(kappas[i], z.warning, e));
+      }
+      ASSERT_NEAR(lengths[i].collision, want_s, 1e-12) << "trial " << trial << " kappa " << kappas[i];
+      ASSERT_NEAR(lengths[i].warning, want_b, 1e-12) << "trial " << trial << " kappa " << kappas[i];
+      contacts += want_b < z.warning.length;
+    }
+  }
+  EXPECT_GT(contacts, 1000);  // most tentacles of most trials meet an edge
+}
+
 TEST(ZonesStraight, WallAlongsideIsClearUntilItNarrows) {
   EXPECT_EQ(free_length(0.0, kBand, Segment{{-1.0, 0.3}, {5.0, 0.3}}), kBand.length);
   // A wall closing in from y = 0.5 at x = 0 to y = 0 at x = 1 meets the band at x = 0.5.

@@ -48,8 +48,4 @@ double distance_to_segment(Vec2 p, const Segment& s);
 // True when the closed disk and the closed box share a point.
 bool circle_overlaps_box(const Circle& c, const Box& box);
 
-// Points where the segment crosses the circle boundary (0, 1 or 2 of them);
-// `out` must hold 2. Returns how many were written.
-int segment_circle_crossings(const Segment& s, Vec2 center, double radius, Vec2* out);
-
 }  // namespace agv

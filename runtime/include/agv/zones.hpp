@@ -69,6 +69,11 @@ struct ZoneContactKeys {
 };
 ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
                                   std::span<const PointRun> runs, std::span<const Segment> edges);
+// Lowers keys[i], of the tentacle with curvatures[i], to its first contacts
+// with the edges too: zone_contact_keys' part for the edges, for many
+// tentacles at once (the exact tests vectorize over the tentacles).
+void add_edge_contacts(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const Segment> edges,
+                       std::span<ZoneContactKeys> keys);
 // lengths[i] from keys[i] of the tentacle with curvatures[i] (the three
 // spans have one size).
 void free_lengths_from_keys(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const ZoneContactKeys> keys,
