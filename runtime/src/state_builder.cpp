@@ -12,9 +12,16 @@ constexpr double kPoseSpeedTolerance = 0.2;  // [m/s] between the pose's change 
 
 float clampf(double v, double lo, double hi) { return static_cast<float>(std::clamp(v, lo, hi)); }
 
+std::vector<double> reference_curvatures(const TentacleFamily& family) {
+  std::vector<double> c;
+  for (int k = 0; k < family.n; ++k) c.push_back(family.curvature(k));
+  return c;
+}
+
 }  // namespace
 
-StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
+StateBuilder::StateBuilder(const StateSpec& spec)
+    : spec_(spec), curvatures_(reference_curvatures(spec.tentacles)), reference_zones_(curvatures_, spec.zones) {
   // Room for the edges near the AGV on any ordinary path, so that a planner
   // built off the control thread (a hot-swapped model) never allocates there.
   near_edges_.reserve(512);
@@ -37,7 +44,6 @@ StateBuilder::StateBuilder(const StateSpec& spec) : spec_(spec) {
   moved_beam_.resize(n);
   moved_dist2_.resize(n);
   sector_of_beam_.resize(n);
-  for (int k = 0; k < spec_.tentacles.n; ++k) curvatures_.push_back(spec_.tentacles.curvature(k));
   const int sectors = spec_.sectors;
   sector_beams_.assign(static_cast<std::size_t>(sectors), 0);
   for (int i = 0; i < n; ++i) {
@@ -287,9 +293,9 @@ void StateBuilder::find_point_runs() {
 void StateBuilder::update_reference_free_lengths() {
   for (std::size_t t = 0; t < curvatures_.size(); ++t) {
     const std::span<const PointRun> runs(point_runs_.data() + t * runs_per_tentacle_, static_cast<std::size_t>(point_run_count_[t]));
-    contact_keys_[t] = zone_contact_keys(curvatures_[t], spec_.zones, xs_, ys_, runs, {});
+    contact_keys_[t] = reference_zones_.point_keys(t, xs_, ys_, runs);
   }
-  add_edge_contacts(curvatures_, spec_.zones, near_edges_, contact_keys_);
+  reference_zones_.add_edge_contacts(near_edges_, contact_keys_);
   free_lengths_from_keys(curvatures_, spec_.zones, contact_keys_, reference_lengths_);
 }
 

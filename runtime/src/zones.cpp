@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <vector>
 
 namespace agv {
 namespace {
@@ -344,11 +346,23 @@ struct EdgeLanes {
   double sign[kLanes];  // -1: a right turn, mirrored in y
   double radius[kLanes], inner_s[kLanes], outer_s[kLanes], inner_b[kLanes], outer_b[kLanes];
   double x_min[kLanes], x_max[kLanes], y_min[kLanes], y_max[kLanes];  // D_b's bounds (left-turn frame)
-  double key_s[kLanes], key_b[kLanes];
-  // The edge under test may lower lane l's keys. (64-bit, as the doubles:
-  // a narrower mask keeps the AVX-512 loops scalar.)
-  std::int64_t need[kLanes];
 
+  // Lanes 0.. of the tentacles curvatures[first], ... (at most kLanes).
+  EdgeLanes(std::span<const double> curvatures, std::size_t first, const ZoneConfig& zones) {
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < kLanes; ++l) {
+      const std::size_t t = first + static_cast<std::size_t>(l);
+      const double curvature = t < curvatures.size() ? curvatures[t] : 0.0;
+      const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
+      const bool arc = t < curvatures.size() && !b.straight;
+      sign[l] = curvature < 0 ? -1.0 : 1.0;
+      radius[l] = b.arc.radius;
+      inner_s[l] = s.arc.inner, outer_s[l] = s.arc.outer;
+      inner_b[l] = b.arc.inner, outer_b[l] = b.arc.outer;
+      x_min[l] = arc ? b.bounds.x_min : inf, x_max[l] = b.bounds.x_max;
+      y_min[l] = b.bounds.y_min, y_max[l] = b.bounds.y_max;
+    }
+  }
   // False only when the box of the edge from (ax, ay) to (bx, by) (lane l's
   // left-turn frame) misses D_b's: then it touches neither zone.
   bool may_touch(int l, double ax, double ay, double bx, double by) const {
@@ -357,7 +371,15 @@ struct EdgeLanes {
   }
 };
 
-[[gnu::always_inline]] inline void edge_pass_body(EdgeLanes& L, std::span<const Segment> edges) {
+// Each lane's keys during a pass.
+struct LaneKeys {
+  double key_s[kLanes], key_b[kLanes];
+  // The edge under test may lower lane l's keys. (64-bit, as the doubles:
+  // a narrower mask keeps the AVX-512 loops scalar.)
+  std::int64_t need[kLanes];
+};
+
+[[gnu::always_inline]] inline void edge_pass_body(const EdgeLanes& L, LaneKeys& K, std::span<const Segment> edges) {
   for (const Segment& e : edges) {
     // First whether any lane needs the exact test: the edge's box meets D_b's
     // and the lesser pseudo-angle of its ends (which bounds the whole
@@ -376,20 +398,20 @@ struct EdgeLanes {
     for (int l = 0; l < kLanes; ++l) {
       const double ay = L.sign[l] * e.a.y, by = L.sign[l] * e.b.y;  // mirrored for a right turn
       const double bound = off_start * std::min(pseudo_angle(L.radius[l] - ay, ax), pseudo_angle(L.radius[l] - by, bx));
-      L.need[l] = L.may_touch(l, ax, ay, bx, by) & (bound < std::max(L.key_s[l], L.key_b[l])) ? 1 : 0;
-      needed += L.need[l];
+      K.need[l] = L.may_touch(l, ax, ay, bx, by) & (bound < std::max(K.key_s[l], K.key_b[l])) ? 1 : 0;
+      needed += K.need[l];
     }
     // A few lanes one by one (D_s only where D_b's contact comes before D_s's
     // first so far: D_s lies inside D_b), many all at once.
     if (needed <= kOneByOne) {
       for (int l = 0; needed > 0 && l < kLanes; ++l) {
-        if (!L.need[l]) continue;
+        if (!K.need[l]) continue;
         const double ay = L.sign[l] * e.a.y, by = L.sign[l] * e.b.y;
         if (misses_annulus(L.radius[l], L.inner_b[l], L.outer_b[l], {{ax, ay}, {bx, by}})) continue;
         const double key_b = segment_arc_key(L.radius[l], L.inner_b[l], L.outer_b[l], ax, ay, bx, by);
-        L.key_b[l] = std::min(L.key_b[l], key_b);
-        if (key_b < L.key_s[l])
-          L.key_s[l] = std::min(L.key_s[l], segment_arc_key(L.radius[l], L.inner_s[l], L.outer_s[l], ax, ay, bx, by));
+        K.key_b[l] = std::min(K.key_b[l], key_b);
+        if (key_b < K.key_s[l])
+          K.key_s[l] = std::min(K.key_s[l], segment_arc_key(L.radius[l], L.inner_s[l], L.outer_s[l], ax, ay, bx, by));
       }
       continue;
     }
@@ -398,21 +420,23 @@ struct EdgeLanes {
       const double ay = L.sign[l] * e.a.y, by = L.sign[l] * e.b.y;
       const double key_s = segment_arc_key(L.radius[l], L.inner_s[l], L.outer_s[l], ax, ay, bx, by);
       const double key_b = segment_arc_key(L.radius[l], L.inner_b[l], L.outer_b[l], ax, ay, bx, by);
-      L.key_s[l] = L.need[l] ? std::min(L.key_s[l], key_s) : L.key_s[l];
-      L.key_b[l] = L.need[l] ? std::min(L.key_b[l], key_b) : L.key_b[l];
+      K.key_s[l] = K.need[l] ? std::min(K.key_s[l], key_s) : K.key_s[l];
+      K.key_b[l] = K.need[l] ? std::min(K.key_b[l], key_b) : K.key_b[l];
     }
   }
 }
 
 #if defined(__x86_64__)
-AGV_AVX512 void edge_pass_avx512(EdgeLanes& lanes, std::span<const Segment> edges) { edge_pass_body(lanes, edges); }
+AGV_AVX512 void edge_pass_avx512(const EdgeLanes& lanes, LaneKeys& keys, std::span<const Segment> edges) {
+  edge_pass_body(lanes, keys, edges);
+}
 #endif
 
-void edge_pass(EdgeLanes& lanes, std::span<const Segment> edges) {
+void edge_pass(const EdgeLanes& lanes, LaneKeys& keys, std::span<const Segment> edges) {
 #if defined(__x86_64__)
-  if (cpu_has_avx512()) return edge_pass_avx512(lanes, edges);
+  if (cpu_has_avx512()) return edge_pass_avx512(lanes, keys, edges);
 #endif
-  edge_pass_body(lanes, edges);
+  edge_pass_body(lanes, keys, edges);
 }
 
 // A straight band's edge contacts, edge by edge: a contact's key is its x, so
@@ -431,39 +455,31 @@ void add_straight_edge_contacts(const ZoneConfig& zones, std::span<const Segment
 
 }  // namespace
 
-void add_edge_contacts(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const Segment> edges,
-                       std::span<ZoneContactKeys> keys) {
-  const std::size_t n = std::min(curvatures.size(), keys.size());
-  if (edges.empty()) return;
+namespace {
+
+// One chunk's edge pass: keys[first + l] through lane l of `lanes`, the
+// straight bands' one by one.
+void add_chunk_edge_contacts(const EdgeLanes& lanes, std::span<const double> curvatures, std::size_t first, const ZoneConfig& zones,
+                             std::span<const Segment> edges, std::span<ZoneContactKeys> keys) {
+  const std::size_t end = std::min(first + kLanes, std::min(curvatures.size(), keys.size()));
   const double inf = std::numeric_limits<double>::infinity();
-  for (std::size_t first = 0; first < n; first += kLanes) {
-    EdgeLanes lanes;
-    for (int l = 0; l < kLanes; ++l) {
-      const std::size_t t = first + static_cast<std::size_t>(l);
-      const double curvature = t < n ? curvatures[t] : 0.0;
-      const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
-      const bool arc = t < n && !b.straight;
-      lanes.sign[l] = curvature < 0 ? -1.0 : 1.0;
-      lanes.radius[l] = b.arc.radius;
-      lanes.inner_s[l] = s.arc.inner, lanes.outer_s[l] = s.arc.outer;
-      lanes.inner_b[l] = b.arc.inner, lanes.outer_b[l] = b.arc.outer;
-      lanes.x_min[l] = arc ? b.bounds.x_min : inf, lanes.x_max[l] = b.bounds.x_max;
-      lanes.y_min[l] = b.bounds.y_min, lanes.y_max[l] = b.bounds.y_max;
-      lanes.key_s[l] = t < n ? keys[t].collision : inf;
-      lanes.key_b[l] = t < n ? keys[t].warning : inf;
-    }
-    edge_pass(lanes, edges);
-    for (int l = 0; l < kLanes && first + static_cast<std::size_t>(l) < n; ++l) {
-      const std::size_t t = first + static_cast<std::size_t>(l);
-      if (std::abs(curvatures[t]) >= kStraight) keys[t] = {lanes.key_s[l], lanes.key_b[l]};
-      else add_straight_edge_contacts(zones, edges, keys[t]);
-    }
+  LaneKeys lane_keys;
+  for (int l = 0; l < kLanes; ++l) {
+    const std::size_t t = first + static_cast<std::size_t>(l);
+    lane_keys.key_s[l] = t < end ? keys[t].collision : inf;
+    lane_keys.key_b[l] = t < end ? keys[t].warning : inf;
+  }
+  edge_pass(lanes, lane_keys, edges);
+  for (std::size_t t = first; t < end; ++t) {
+    const std::size_t l = t - first;
+    if (std::abs(curvatures[t]) >= kStraight) keys[t] = {lane_keys.key_s[l], lane_keys.key_b[l]};
+    else add_straight_edge_contacts(zones, edges, keys[t]);
   }
 }
 
-ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
-                                  std::span<const PointRun> runs, std::span<const Segment> edges) {
-  const ZoneKeys s(curvature, zones.collision), b(curvature, zones.warning);
+// The points' part of a tentacle's keys.
+ZoneContactKeys point_contact_keys(double curvature, const ZoneKeys& s, const ZoneKeys& b, std::span<const float> xs,
+                                   std::span<const float> ys, std::span<const PointRun> runs) {
   double key_s = std::numeric_limits<double>::infinity(), key_b = key_s;
   for (const PointRun& run : runs) {
     const std::size_t n = run.end - run.first;
@@ -471,9 +487,56 @@ ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std
     key_s = std::min(key_s, static_cast<double>(points.collision));
     key_b = std::min(key_b, static_cast<double>(points.warning));
   }
-  ZoneContactKeys keys{key_s, key_b};
+  return {key_s, key_b};
+}
+
+}  // namespace
+
+void add_edge_contacts(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const Segment> edges,
+                       std::span<ZoneContactKeys> keys) {
+  if (edges.empty()) return;
+  for (std::size_t first = 0; first < std::min(curvatures.size(), keys.size()); first += kLanes)
+    add_chunk_edge_contacts(EdgeLanes(curvatures, first, zones), curvatures, first, zones, edges, keys);
+}
+
+ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
+                                  std::span<const PointRun> runs, std::span<const Segment> edges) {
+  ZoneContactKeys keys = point_contact_keys(curvature, ZoneKeys(curvature, zones.collision), ZoneKeys(curvature, zones.warning), xs, ys, runs);
   add_edge_contacts(std::span(&curvature, 1), zones, edges, std::span(&keys, 1));
   return keys;
+}
+
+// The family's constants, worked out once. (ZoneKeys refer to the Bands of
+// `zones`: an Impl is made on the heap and never moves.)
+struct TentacleZones::Impl {
+  ZoneConfig zones;
+  std::vector<double> curvatures;
+  std::vector<ZoneKeys> collision, warning;  // per tentacle
+  std::vector<EdgeLanes> chunks;             // per kLanes tentacles
+
+  Impl(std::span<const double> c, const ZoneConfig& z) : zones(z), curvatures(c.begin(), c.end()) {
+    collision.reserve(c.size());
+    warning.reserve(c.size());
+    for (const double k : curvatures) collision.emplace_back(k, zones.collision), warning.emplace_back(k, zones.warning);
+    for (std::size_t first = 0; first < c.size(); first += kLanes) chunks.emplace_back(curvatures, first, zones);
+  }
+};
+
+TentacleZones::TentacleZones(std::span<const double> curvatures, const ZoneConfig& zones)
+    : impl_(std::make_shared<const Impl>(curvatures, zones)) {}
+
+std::size_t TentacleZones::size() const { return impl_->curvatures.size(); }
+
+ZoneContactKeys TentacleZones::point_keys(std::size_t t, std::span<const float> xs, std::span<const float> ys,
+                                          std::span<const PointRun> runs) const {
+  const Impl& z = *impl_;
+  return point_contact_keys(z.curvatures[t], z.collision[t], z.warning[t], xs, ys, runs);
+}
+
+void TentacleZones::add_edge_contacts(std::span<const Segment> edges, std::span<ZoneContactKeys> keys) const {
+  const Impl& z = *impl_;
+  if (edges.empty()) return;
+  for (std::size_t c = 0; c < z.chunks.size(); ++c) add_chunk_edge_contacts(z.chunks[c], z.curvatures, c * kLanes, z.zones, edges, keys);
 }
 
 void free_lengths_from_keys(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const ZoneContactKeys> keys,

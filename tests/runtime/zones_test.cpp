@@ -123,6 +123,14 @@ TEST(ZonesProperty, LengthsFromKeysInOnePassEqualEachTentacleAlone) {
   const PointRun all{0, xs.size()};
   std::vector<ZoneContactKeys> keys;
   for (double kappa : kappas) keys.push_back(zone_contact_keys(kappa, z, xs, ys, std::span(&all, 1), edges));
+  const TentacleZones family_zones(kappas, z);  // the same, the family's constants worked out once
+  std::vector<ZoneContactKeys> family_keys;
+  for (std::size_t i = 0; i < kappas.size(); ++i) family_keys.push_back(family_zones.point_keys(i, xs, ys, std::span(&all, 1)));
+  family_zones.add_edge_contacts(edges, family_keys);
+  for (std::size_t i = 0; i < kappas.size(); ++i) {
+    EXPECT_EQ(family_keys[i].collision, keys[i].collision) << "kappa " << kappas[i];
+    EXPECT_EQ(family_keys[i].warning, keys[i].warning) << "kappa " << kappas[i];
+  }
   std::vector<ZoneFreeLengths> lengths(kappas.size());
   free_lengths_from_keys(kappas, z, keys, lengths);
   int clear = 0;
@@ -137,6 +145,7 @@ TEST(ZonesProperty, LengthsFromKeysInOnePassEqualEachTentacleAlone) {
 }
 
 // The edges' keys of many tentacles at once (lanes of a vectorized pass,
+// the constants worked out per call or once for the family in TentacleZones,
 // chunks of sixteen, edges tested lane by lane where few tentacles need them
 // and all at once where many do) give each tentacle's own free length
 // against each edge: walls alongside that every band of one side reaches,
@@ -150,6 +159,7 @@ TEST(ZonesProperty, EdgeContactsOfManyTentaclesAtOnceEqualEachTentacleAlone) {
   std::vector<double> kappas{0.0, 1e-12, 3.0, -3.0, 0.05};
   for (int k = 0; k < family.n; ++k) kappas.push_back(family.curvature(k));
   const double inf = std::numeric_limits<double>::infinity();
+  const TentacleZones family_zones(kappas, z);
   int contacts = 0;
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<Segment> edges;
@@ -161,6 +171,13 @@ TEST(ZonesProperty, EdgeContactsOfManyTentaclesAtOnceEqualEachTentacleAlone) {
     edges.push_back({at, at + Vec2{0.1, 0.05}});  // a short piece
     std::vector<ZoneContactKeys> keys(kappas.size(), ZoneContactKeys{inf, inf});
     add_edge_contacts(kappas, z, edges, keys);
+    // The family's constants worked out once give the same keys.
+    std::vector<ZoneContactKeys> family_keys(kappas.size(), ZoneContactKeys{inf, inf});
+    family_zones.add_edge_contacts(edges, family_keys);
+    for (std::size_t i = 0; i < kappas.size(); ++i) {
+      ASSERT_EQ(family_keys[i].collision, keys[i].collision) << "kappa " << kappas[i];
+      ASSERT_EQ(family_keys[i].warning, keys[i].warning) << "kappa " << kappas[i];
+    }
     std::vector<ZoneFreeLengths> lengths(kappas.size());
     free_lengths_from_keys(kappas, z, keys, lengths);
     for (std::size_t i = 0; i < kappas.size(); ++i) {

@@ -9,6 +9,7 @@
 // The result is exact (no sampling) and lies in [0, length]; a value equal to
 // `length` means the zone is clear.
 #include <cstddef>
+#include <memory>
 #include <span>
 
 #include "agv/geometry.hpp"
@@ -74,6 +75,24 @@ ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std
 // tentacles at once (the exact tests vectorize over the tentacles).
 void add_edge_contacts(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const Segment> edges,
                        std::span<ZoneContactKeys> keys);
+// The zones of a fixed family of tentacles (StateBuilder's reference ones),
+// with what the keys take that depends only on the curvatures and the zones
+// worked out once, not at every decision: point_keys(t, ...) equals
+// zone_contact_keys(curvatures[t], zones, xs, ys, runs, {}), and
+// add_edge_contacts(edges, keys) equals the free function's for the family.
+// Construction allocates; the calls do not. Copies share the constants.
+class TentacleZones {
+ public:
+  TentacleZones(std::span<const double> curvatures, const ZoneConfig& zones);
+  std::size_t size() const;
+  ZoneContactKeys point_keys(std::size_t t, std::span<const float> xs, std::span<const float> ys, std::span<const PointRun> runs) const;
+  void add_edge_contacts(std::span<const Segment> edges, std::span<ZoneContactKeys> keys) const;  // keys.size() == size()
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
+
 // lengths[i] from keys[i] of the tentacle with curvatures[i] (the three
 // spans have one size).
 void free_lengths_from_keys(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const ZoneContactKeys> keys,
