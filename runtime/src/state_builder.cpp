@@ -147,7 +147,7 @@ void StateBuilder::scan_to_points(std::span<const float> ranges, std::span<float
 // S_motion (v2) and the closing speeds, from this scan's sector minima and
 // the previous scan's: a rate is only taken between two scans with known
 // stamps at most max_gap apart, and only where both saw a return.
-void StateBuilder::update_motion(const Observation& obs, std::span<const float> sector_min, std::span<float> state) {
+void StateBuilder::update_motion(const Observation& obs, const BodyFrame& frame, std::span<const float> sector_min, std::span<float> state) {
   const double range_max = spec_.laser.range_max, dt = obs.stamp - previous_stamp_;
   const bool usable = have_previous_ && obs.stamp >= 0.0 && dt > 1e-3 && dt <= spec_.max_gap;
   for (int k = 0; k < spec_.sectors; ++k) {
@@ -156,7 +156,7 @@ void StateBuilder::update_motion(const Observation& obs, std::span<const float> 
     const double rate = usable && seen ? (range_[k] - previous_[k]) / dt : 0.0;  // [m/s], < 0: closer
     if (spec_.version >= 2) state[spec_.motion_offset() + k] = clampf(rate / spec_.rate_scale, -2.0, 2.0);
   }
-  update_closing(obs, usable ? dt : 0.0);
+  update_closing(obs, frame, usable ? dt : 0.0);
   std::copy(range_.begin(), range_.end(), previous_.begin());
   std::copy_n(xs_.begin(), previous_xs_.size(), previous_xs_.begin());
   std::copy_n(ys_.begin(), previous_ys_.size(), previous_ys_.begin());
@@ -177,11 +177,11 @@ void StateBuilder::update_motion(const Observation& obs, std::span<const float> 
 // the path comes in the body frame, a jump of the localisation), the AGV is
 // taken to have driven an arc at its speed and measured yaw rate instead
 // (straight on when the yaw rate is unknown: the turn is then not taken out).
-void StateBuilder::update_closing(const Observation& obs, double dt) {
+void StateBuilder::update_closing(const Observation& obs, const BodyFrame& frame, double dt) {
   std::fill(closing_.begin(), closing_.end(), 0.0f);
   own_motion_exact_ = false;
   if (dt <= 0.0) return;
-  Vec2 shift = to_body(obs.pose, previous_pose_.position());
+  Vec2 shift = frame.of(previous_pose_.position());
   double turn = wrap_angle(previous_pose_.theta - obs.pose.theta);
   own_motion_exact_ = std::abs(norm(shift) / dt - std::abs(obs.speed)) <= kPoseSpeedTolerance;
   if (!own_motion_exact_) {
@@ -246,7 +246,7 @@ void StateBuilder::update_closing(const Observation& obs, double dt) {
     if (laser_min_[k] < far && predicted_[k] < far) closing_[k] = std::max(0.0f, (predicted_[k] - laser_min_[k]) * inv_dt);
 }
 
-void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose) {
+void StateBuilder::collect_near_edges(const GlobalPath& path, const BodyFrame& frame) {
   // Only edges the longest zone could reach matter: the zone stays within
   // length + width/2 of o.
   const double reach = spec_.zones.warning.length + 0.5 * spec_.zones.warning.width;
@@ -255,11 +255,10 @@ void StateBuilder::collect_near_edges(const GlobalPath& path, const Pose2& pose)
   near_edges_.clear();
   lane_edges_.clear();
   edge_ids_.clear();
-  path.edges_near(pose.position(), std::max(reach, seen), edge_ids_);
-  const BodyFrame frame(pose);
+  path.edges_near(frame.origin, std::max(reach, seen), edge_ids_);
   for (const std::uint32_t i : edge_ids_) {
     const Segment& e = path.edges()[i];
-    const double d = distance_to_segment(pose.position(), e);
+    const double d = distance_to_segment(frame.origin, e);
     if (d > std::max(reach, seen)) continue;
     const Segment body{frame.of(e.a), frame.of(e.b)};
     if (d <= reach) near_edges_.push_back(body);
@@ -320,11 +319,12 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
 
   // S_obs: sector minima (with the lane's edges in view), then the free
   // length of each reference tentacle.
-  collect_near_edges(path, obs.pose);
+  const BodyFrame frame(obs.pose);  // its sine and cosine once for the whole build
+  collect_near_edges(path, frame);
   scan_to_points(obs.ranges, state.subspan(0, spec_.sectors));
   find_point_runs();
   add_lane_to_sectors(spec_.laser, wedges_, lane_edges_, state.subspan(0, spec_.sectors));
-  update_motion(obs, state.subspan(0, spec_.sectors), state);
+  update_motion(obs, frame, state.subspan(0, spec_.sectors), state);
   float* free_s = state.data() + spec_.free_length_offset();
   float* free_b = free_s + spec_.tentacles.n;
   update_reference_free_lengths();
@@ -337,11 +337,13 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   // S_o and S_edge from the projection onto the path.
   projection_ = path.project(obs.pose.position());
   const double half = 0.5 * path.aisle_width();
-  const double heading_error = wrap_angle(obs.pose.theta - std::atan2(projection_.tangent.y, projection_.tangent.x));
+  // sin and cos of the heading error theta - phi, phi the path's direction
+  // (its unit tangent is (cos phi, sin phi)), by the angle-difference identities.
+  const Vec2 t = projection_.tangent;
   float* ego = state.data() + spec_.ego_offset();
   ego[0] = clampf(obs.speed / spec_.speed_max, -2.0, 2.0);
-  ego[1] = static_cast<float>(std::sin(heading_error));
-  ego[2] = static_cast<float>(std::cos(heading_error));
+  ego[1] = static_cast<float>(frame.s * t.x - frame.c * t.y);
+  ego[2] = static_cast<float>(frame.c * t.x + frame.s * t.y);
   ego[3] = clampf(projection_.lateral / half, -2.0, 2.0);
   ego[4] = clampf((half - projection_.lateral) / path.aisle_width(), -1.0, 2.0);
   ego[5] = clampf((half + projection_.lateral) / path.aisle_width(), -1.0, 2.0);
@@ -349,8 +351,8 @@ Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   // xi_target: p_target and p'_target in the body frame.
   const double goal = obs.goal_s < 0 ? path.length() : std::min(obs.goal_s, path.length());
   const double s_target = std::min(projection_.s + spec_.lookahead, goal);
-  const Vec2 target = to_body(obs.pose, path.point_at(s_target));
-  const Vec2 next = to_body(obs.pose, path.point_at(s_target + spec_.next_gap));
+  const Vec2 target = frame.of(path.point_at(s_target));
+  const Vec2 next = frame.of(path.point_at(s_target + spec_.next_gap));
   const double scale = 1.0 / spec_.lookahead;
   ego[6] = clampf(target.x * scale, -2.0, 2.0);
   ego[7] = clampf(target.y * scale, -2.0, 2.0);

@@ -91,10 +91,17 @@ TEST_F(Fixture, OffsetAndHeadingErrorShowInEgoFeatures) {
   ASSERT_TRUE(b.build({ranges, Pose2{2, 0.5, 0.3}, 0.0, &path, -1}, state).ok());
   const float* ego = state.data() + spec.ego_offset();
   EXPECT_NEAR(ego[1], std::sin(0.3), 1e-6);
+  EXPECT_NEAR(ego[2], std::cos(0.3), 1e-6);
   EXPECT_NEAR(ego[3], 0.5, 1e-6);
   EXPECT_NEAR(ego[4], 0.25, 1e-6);  // 0.5 m to the left edge
   EXPECT_NEAR(ego[5], 0.75, 1e-6);
   EXPECT_LT(ego[7], 0.0f);          // the target is to the right of the body
+  // Facing back down the aisle, turned past a right angle either way.
+  for (const double theta : {-2.8, 2.8}) {
+    ASSERT_TRUE(b.build({ranges, Pose2{2, 0.0, theta}, 0.0, &path, -1}, state).ok());
+    EXPECT_NEAR(ego[1], std::sin(theta), 1e-6) << theta;
+    EXPECT_NEAR(ego[2], std::cos(theta), 1e-6) << theta;
+  }
 }
 
 TEST_F(Fixture, ObstacleAheadShortensTheStraightTentacle) {

@@ -71,7 +71,7 @@ class StateBuilder {
   std::vector<float> reference_reach() const;
   void find_point_runs();
   void update_reference_free_lengths();  // contact_keys_ and reference_lengths_ from the last scan
-  void collect_near_edges(const GlobalPath& path, const Pose2& pose);
+  void collect_near_edges(const GlobalPath& path, const BodyFrame& frame);
 
   StateSpec spec_;
   std::vector<double> curvatures_;          // of the reference tentacles (eq. 2), computed once
@@ -112,8 +112,8 @@ class StateBuilder {
   int blind_sectors_ = 0;
   double previous_stamp_ = 0.0;
   bool have_previous_ = false;
-  void update_motion(const Observation& obs, std::span<const float> sector_min, std::span<float> state);
-  void update_closing(const Observation& obs, double dt);
+  void update_motion(const Observation& obs, const BodyFrame& frame, std::span<const float> sector_min, std::span<float> state);
+  void update_closing(const Observation& obs, const BodyFrame& frame, double dt);
 };
 
 }  // namespace agv
