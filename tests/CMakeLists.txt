@@ -11,8 +11,11 @@ add_executable(agv_runtime_tests
   runtime/state_test.cpp
   runtime/action_test.cpp
   runtime/rear_memory_test.cpp
+  runtime/cpu_isa_test.cpp
 )
 target_link_libraries(agv_runtime_tests PRIVATE agv_runtime agv_alloc_counter GTest::gtest_main)
+# cpu_isa_test.cpp tests the runtime's internal ISA cap (runtime/src/cpu_isa.hpp).
+target_include_directories(agv_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 gtest_discover_tests(agv_runtime_tests)
 
 if(AGV_BUILD_TRAINER)

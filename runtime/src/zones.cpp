@@ -7,6 +7,8 @@
 #include <memory>
 #include <vector>
 
+#include "cpu_isa.hpp"
+
 namespace agv {
 namespace {
 
@@ -26,17 +28,12 @@ double wrap_positive(double psi) { return psi < 0 ? psi + kTwoPi : psi; }
 // counter-clockwise from the start point o = (0, 0).
 double turn_pseudo_angle(double radius, Vec2 p) { return pseudo_angle(radius - p.y, p.x); }
 
-// Whether this CPU runs the hot loops' AVX-512 clones: F with VL, DQ and BW,
-// which the masks of the edge pass need (F alone keeps it scalar).
+// The hot loops' AVX-512 clones (F with VL, DQ and BW, which the masks of
+// the edge pass need: F alone keeps it scalar), taken where cpu_runs says.
 #define AGV_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw")))
 bool cpu_has_avx512() {
-#if defined(__x86_64__)
-  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+  static const bool avx512 = cpu_runs(CpuIsa::avx512);  // inline here: asked at every pass
   return avx512;
-#else
-  return false;
-#endif
 }
 
 // atan(t) for |t| <= 1 without a library call, so that a loop over many

@@ -11,6 +11,9 @@ bash scripts/setup-compare
 agv="${1:-build/bin/agv}"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
+# valgrind runs no AVX-512 code: the AVX2 kernels at most (AGV_MAX_CPU_ISA),
+# on any host, so counts compare across hosts too.
+export AGV_MAX_CPU_ISA=avx2
 for bench in decide/360 decide/360/turn decide/360/long-route; do
   valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$agv" bench runtime --min-time 0.01 \
     --benchmark-args="--benchmark_filter=^${bench}\$" >/dev/null 2>&1

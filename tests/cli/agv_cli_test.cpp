@@ -22,12 +22,13 @@ namespace {
 using agv::test::agv_exec;
 using agv::test::CommandResult;
 
-CommandResult agv(const std::string& args) {
+// `env`: assignments for the command's environment ("NAME=value"), or "".
+CommandResult agv_with_env(const std::string& env, const std::string& args) {
   // One stderr file per call: ctest runs these tests in parallel processes.
   static int calls = 0;
   const std::string err_file = std::string(AGV_TEST_TMP) + "/agv_cli_stderr_" + std::to_string(getpid()) + "_" +
                                std::to_string(++calls) + ".txt";
-  const std::string cmd = std::string(AGV_BIN) + " " + args + " 2>" + err_file;
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(AGV_BIN) + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -41,6 +42,8 @@ CommandResult agv(const std::string& args) {
   std::remove(err_file.c_str());
   return r;
 }
+
+CommandResult agv(const std::string& args) { return agv_with_env("", args); }
 
 TEST(AgvSim, StraightPolicyHitsTheFirstPaperObstacle) {
   const CommandResult r = agv("sim --scenario paper-straight.yaml --policy straight --json");
@@ -153,6 +156,20 @@ TEST(AgvBench, TheRuntimeSuiteKeepsItsStableNames) {
   for (const char* name : {"forward/48-64-64-4", "forward/48-128-128-4", "forward/64-256-256-4", "eigen_baseline/48-128-128-4",
                            "forward/batch32/48-128-128-4", "decide/360", "decide/360/turn", "decide/360/long-route"})
     EXPECT_NE(r.out.find(std::string(name) + "\n"), std::string::npos) << name << " is gone from:\n" << r.out;
+}
+
+// AGV_MAX_CPU_ISA caps the kernels a process picks: under "avx2" the AVX-512
+// ones are not offered, under "portable" neither are AVX2's, and a typo stops
+// a model from loading with a message that names it.
+TEST(AgvBench, AgvMaxCpuIsaCapsTheKernelsAndATypoIsRefused) {
+  const CommandResult capped = agv_with_env("AGV_MAX_CPU_ISA=portable", "bench runtime --benchmark-args=--benchmark_list_tests=true");
+  ASSERT_EQ(capped.exit_code, 0) << capped.err;
+  EXPECT_NE(capped.out.find("forward/48-128-128-4/portable\n"), std::string::npos) << capped.out;
+  EXPECT_EQ(capped.out.find("forward/48-128-128-4/avx2\n"), std::string::npos) << capped.out;
+  EXPECT_EQ(capped.out.find("forward/48-128-128-4/avx512\n"), std::string::npos) << capped.out;
+  const CommandResult typo = agv_with_env("AGV_MAX_CPU_ISA=avx3", "eval --planner drl --suite paper-straight");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("AGV_MAX_CPU_ISA 'avx3': expected avx512, avx2 or portable"), std::string::npos) << typo.err;
 }
 
 TEST(AgvTrain, SigtermCheckpointsExportsAndExitsCleanly) {

@@ -86,39 +86,21 @@ AGV_OP Mask mask(int count) { return _mm256_cmpgt_epi32(_mm256_set1_epi32(count)
 #undef AGV_KERNEL_NS
 #undef AGV_KERNEL_OPS
 
-bool cpu_has(MatVecIsa isa) {
-  switch (isa) {
-    case MatVecIsa::avx512: return __builtin_cpu_supports("avx512f");
-    case MatVecIsa::avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    case MatVecIsa::portable: return true;
-  }
-  return false;
-}
-
-#else
-bool cpu_has(MatVecIsa isa) { return isa == MatVecIsa::portable; }
 #endif
 
 }  // namespace
 
-const char* to_string(MatVecIsa isa) {
-  switch (isa) {
-    case MatVecIsa::avx512: return "avx512";
-    case MatVecIsa::avx2: return "avx2";
-    case MatVecIsa::portable: return "portable";
-  }
-  return "unknown";
-}
-
 Result<MatVecIsa> matvec_isa(const std::string& wanted) {
+  if (const Result<CpuIsa>& cap = max_cpu_isa(); !cap.ok()) return cap.status();
   if (wanted == "auto") {
     for (MatVecIsa isa : {MatVecIsa::avx512, MatVecIsa::avx2})
-      if (cpu_has(isa)) return isa;
+      if (cpu_runs(isa)) return isa;
     return MatVecIsa::portable;
   }
   for (MatVecIsa isa : {MatVecIsa::avx512, MatVecIsa::avx2, MatVecIsa::portable}) {
     if (wanted != to_string(isa)) continue;
-    if (!cpu_has(isa)) return Status{StatusCode::unsupported, "kernels '" + wanted + "': this CPU does not have them"};
+    if (!cpu_runs(isa))
+      return Status{StatusCode::unsupported, "kernels '" + wanted + "': this CPU does not have them, or AGV_MAX_CPU_ISA forbids them"};
     return isa;
   }
   return Status{StatusCode::invalid_argument, "kernels '" + wanted + "': expected auto, avx512, avx2 or portable"};

@@ -1,7 +1,7 @@
 #pragma once
 // y = W x + b for one row: the actor's layers (a folded Gemm at batch 1),
 // with W packed once at load for the kernel of the CPU found then:
-// AVX-512F, AVX2 + FMA, or portable (Eigen). One binary runs on AVX2-only
+// AVX-512, AVX2 + FMA, or portable (Eigen). One binary runs on AVX2-only
 // vehicle computers and uses AVX-512 where the CPU has it.
 //
 // Wide layers (N >= 16) are computed as y += x_k W[:, k], a block of rows at
@@ -14,14 +14,15 @@
 #include <vector>
 
 #include "agv/status.hpp"
+#include "cpu_isa.hpp"
 
 namespace agv::onnx_rt {
 
-enum class MatVecIsa { portable, avx2, avx512 };
-const char* to_string(MatVecIsa isa);
+using MatVecIsa = CpuIsa;
 
-// "auto" (the best this CPU runs), "avx512", "avx2" or "portable"; a
-// named one the CPU lacks is refused.
+// "auto" (the best this CPU runs, under AGV_MAX_CPU_ISA: cpu_isa.hpp),
+// "avx512", "avx2" or "portable"; a named one the CPU lacks (or the cap
+// forbids) is refused, and so is every one under an invalid cap.
 Result<MatVecIsa> matvec_isa(const std::string& wanted);
 
 struct PackedMatVec {
