@@ -108,6 +108,15 @@ TEST(ZonesArc, RadialWallIsReachedAtItsAngleAllTheWayRound) {
   }
 }
 
+// Both zones' keys equal, tentacle by tentacle.
+void expect_same_keys(const std::vector<ZoneContactKeys>& got, const std::vector<ZoneContactKeys>& want, const std::vector<double>& kappas) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].collision, want[i].collision) << "kappa " << kappas[i];
+    EXPECT_EQ(got[i].warning, want[i].warning) << "kappa " << kappas[i];
+  }
+}
+
 // Many tentacles' keys turned into lengths at once give what each tentacle's
 // free_lengths gives alone, contact or none, straight or turning.
 TEST(ZonesProperty, LengthsFromKeysInOnePassEqualEachTentacleAlone) {
@@ -127,10 +136,7 @@ TEST(ZonesProperty, LengthsFromKeysInOnePassEqualEachTentacleAlone) {
   std::vector<ZoneContactKeys> family_keys;
   for (std::size_t i = 0; i < kappas.size(); ++i) family_keys.push_back(family_zones.point_keys(i, xs, ys, std::span(&all, 1)));
   family_zones.add_edge_contacts(edges, family_keys);
-  for (std::size_t i = 0; i < kappas.size(); ++i) {
-    EXPECT_EQ(family_keys[i].collision, keys[i].collision) << "kappa " << kappas[i];
-    EXPECT_EQ(family_keys[i].warning, keys[i].warning) << "kappa " << kappas[i];
-  }
+  expect_same_keys(family_keys, keys, kappas);
   std::vector<ZoneFreeLengths> lengths(kappas.size());
   free_lengths_from_keys(kappas, z, keys, lengths);
   int clear = 0;
@@ -174,10 +180,8 @@ TEST(ZonesProperty, EdgeContactsOfManyTentaclesAtOnceEqualEachTentacleAlone) {
     // The family's constants worked out once give the same keys.
     std::vector<ZoneContactKeys> family_keys(kappas.size(), ZoneContactKeys{inf, inf});
     family_zones.add_edge_contacts(edges, family_keys);
-    for (std::size_t i = 0; i < kappas.size(); ++i) {
-      ASSERT_EQ(family_keys[i].collision, keys[i].collision) << "kappa " << kappas[i];
-      ASSERT_EQ(family_keys[i].warning, keys[i].warning) << "kappa " << kappas[i];
-    }
+    expect_same_keys(family_keys, keys, kappas);
+    if (::testing::Test::HasFailure()) return;
     std::vector<ZoneFreeLengths> lengths(kappas.size());
     free_lengths_from_keys(kappas, z, keys, lengths);
     for (std::size_t i = 0; i < kappas.size(); ++i) {
