@@ -21,7 +21,7 @@ std::vector<double> reference_curvatures(const TentacleFamily& family) {
 }  // namespace
 
 StateBuilder::StateBuilder(const StateSpec& spec)
-    : spec_(spec), curvatures_(reference_curvatures(spec.tentacles)), reference_zones_(curvatures_, spec.zones) {
+    : spec_(spec), reference_zones_(reference_curvatures(spec.tentacles), spec.zones) {
   // Room for the edges near the AGV on any ordinary path, so that a planner
   // built off the control thread (a hot-swapped model) never allocates there.
   near_edges_.reserve(512);
@@ -57,10 +57,10 @@ StateBuilder::StateBuilder(const StateSpec& spec)
   for (int k = 0; k < sectors; ++k) sector_first_[k + 1] = sector_first_[k] + sector_beams_[k];
   reference_reach_ = reference_reach();
   runs_per_tentacle_ = (spec_.sectors + 1) / 2;
-  point_runs_.resize(curvatures_.size() * runs_per_tentacle_);
-  point_run_count_.assign(curvatures_.size(), 0);
-  contact_keys_.resize(curvatures_.size());
-  reference_lengths_.assign(curvatures_.size(), ZoneFreeLengths{spec_.zones.collision.length, spec_.zones.warning.length});
+  point_runs_.resize(reference_zones_.size() * runs_per_tentacle_);
+  point_run_count_.assign(reference_zones_.size(), 0);
+  contact_keys_.resize(reference_zones_.size());
+  reference_lengths_.assign(reference_zones_.size(), ZoneFreeLengths{spec_.zones.collision.length, spec_.zones.warning.length});
   // Each sector's centre beam: the middle of the beams i with i * sectors / beams == k.
   sector_angle_.resize(static_cast<std::size_t>(sectors));
   for (int k = 0, first = 0; k < sectors; first += sector_beams_[k], ++k) {
@@ -72,15 +72,15 @@ StateBuilder::StateBuilder(const StateSpec& spec)
 std::vector<float> StateBuilder::reference_reach() const {
   const LaserConfig& laser = spec_.laser;
   const int sectors = spec_.sectors;
-  std::vector<float> reach(curvatures_.size() * static_cast<std::size_t>(sectors), -std::numeric_limits<float>::infinity());
+  std::vector<float> reach(reference_zones_.size() * static_cast<std::size_t>(sectors), -std::numeric_limits<float>::infinity());
   // The returns are worked out in float, each within a micrometre or so of its
   // beam's exact ray: the band grown by a millimetre on each side holds every
   // return the pass could count, and a millimetre more along the ray covers
   // the nearest return's own rounding.
   const Band grown{spec_.zones.warning.width + 2e-3, spec_.zones.warning.length + 2e-3};
-  for (std::size_t t = 0; t < curvatures_.size(); ++t) {
+  for (std::size_t t = 0; t < reference_zones_.size(); ++t) {
     for (int i = 0; i < laser.beams; ++i) {
-      const double d = farthest_along_ray(curvatures_[t], grown, laser.mount, direction(laser.mount_yaw + laser.angle(i)));
+      const double d = farthest_along_ray(reference_zones_.curvatures()[t], grown, laser.mount, direction(laser.mount_yaw + laser.angle(i)));
       float& r = reach[t * sectors + sector_of_beam_[i]];
       r = std::max(r, static_cast<float>(d + 1e-3));
     }
@@ -275,7 +275,7 @@ void StateBuilder::find_point_runs() {
   const int sectors = spec_.sectors;
   const std::size_t size = xs_.size();
   auto whole_vectors = [size](std::size_t first, std::size_t end) { return std::min(first + (end - first + 7) / 8 * 8, size); };
-  for (std::size_t t = 0; t < curvatures_.size(); ++t) {
+  for (std::size_t t = 0; t < reference_zones_.size(); ++t) {
     const float* reach = reference_reach_.data() + t * sectors;
     PointRun* runs = point_runs_.data() + t * runs_per_tentacle_;
     int count = 0;
@@ -290,17 +290,18 @@ void StateBuilder::find_point_runs() {
 }
 
 void StateBuilder::update_reference_free_lengths() {
-  for (std::size_t t = 0; t < curvatures_.size(); ++t) {
+  for (std::size_t t = 0; t < reference_zones_.size(); ++t) {
     const std::span<const PointRun> runs(point_runs_.data() + t * runs_per_tentacle_, static_cast<std::size_t>(point_run_count_[t]));
     contact_keys_[t] = reference_zones_.point_keys(t, xs_, ys_, runs);
   }
   reference_zones_.add_edge_contacts(near_edges_, contact_keys_);
-  free_lengths_from_keys(curvatures_, spec_.zones, contact_keys_, reference_lengths_);
+  free_lengths_from_keys(reference_zones_.curvatures(), spec_.zones, contact_keys_, reference_lengths_);
 }
 
 ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
-  for (std::size_t t = 0; t < curvatures_.size(); ++t)
-    if (curvatures_[t] == curvature) return reference_lengths_[t];
+  const std::span<const double> curvatures = reference_zones_.curvatures();
+  for (std::size_t t = 0; t < curvatures.size(); ++t)
+    if (curvatures[t] == curvature) return reference_lengths_[t];
   return free_lengths(curvature, spec_.zones, points_x(), points_y(), near_edges_);
 }
 

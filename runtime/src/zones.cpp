@@ -440,8 +440,7 @@ void edge_pass(const EdgeLanes& lanes, LaneKeys& keys, std::span<const Segment> 
 // an edge whose nearer end lies beyond both first contacts so far changes
 // neither (the max: a miss keys as the band's length, so D_s's key can be
 // short of D_b's), and D_s, inside D_b, is touched no earlier than D_b.
-void add_straight_edge_contacts(const ZoneConfig& zones, std::span<const Segment> edges, ZoneContactKeys& key) {
-  const ZoneKeys s(0.0, zones.collision), b(0.0, zones.warning);
+void add_straight_edge_contacts(const ZoneKeys& s, const ZoneKeys& b, std::span<const Segment> edges, ZoneContactKeys& key) {
   for (const Segment& e : edges) {
     if (!b.may_touch(e) || std::min(e.a.x, e.b.x) >= std::max(key.collision, key.warning)) continue;
     const double warning = b.of(e);
@@ -455,9 +454,10 @@ void add_straight_edge_contacts(const ZoneConfig& zones, std::span<const Segment
 namespace {
 
 // One chunk's edge pass: keys[first + l] through lane l of `lanes`, the
-// straight bands' one by one.
-void add_chunk_edge_contacts(const EdgeLanes& lanes, std::span<const double> curvatures, std::size_t first, const ZoneConfig& zones,
-                             std::span<const Segment> edges, std::span<ZoneContactKeys> keys) {
+// straight bands' by add_straight(t, keys[t]), edge by edge.
+template <class AddStraight>
+void add_chunk_edge_contacts(const EdgeLanes& lanes, std::span<const double> curvatures, std::size_t first,
+                             std::span<const Segment> edges, std::span<ZoneContactKeys> keys, AddStraight add_straight) {
   const std::size_t end = std::min(first + kLanes, std::min(curvatures.size(), keys.size()));
   const double inf = std::numeric_limits<double>::infinity();
   LaneKeys lane_keys;
@@ -470,7 +470,7 @@ void add_chunk_edge_contacts(const EdgeLanes& lanes, std::span<const double> cur
   for (std::size_t t = first; t < end; ++t) {
     const std::size_t l = t - first;
     if (std::abs(curvatures[t]) >= kStraight) keys[t] = {lane_keys.key_s[l], lane_keys.key_b[l]};
-    else add_straight_edge_contacts(zones, edges, keys[t]);
+    else add_straight(t, keys[t]);
   }
 }
 
@@ -492,8 +492,10 @@ ZoneContactKeys point_contact_keys(double curvature, const ZoneKeys& s, const Zo
 void add_edge_contacts(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const Segment> edges,
                        std::span<ZoneContactKeys> keys) {
   if (edges.empty()) return;
+  const ZoneKeys s(0.0, zones.collision), b(0.0, zones.warning);  // every straight band's
+  const auto add_straight = [&](std::size_t, ZoneContactKeys& key) { add_straight_edge_contacts(s, b, edges, key); };
   for (std::size_t first = 0; first < std::min(curvatures.size(), keys.size()); first += kLanes)
-    add_chunk_edge_contacts(EdgeLanes(curvatures, first, zones), curvatures, first, zones, edges, keys);
+    add_chunk_edge_contacts(EdgeLanes(curvatures, first, zones), curvatures, first, edges, keys, add_straight);
 }
 
 ZoneContactKeys zone_contact_keys(double curvature, const ZoneConfig& zones, std::span<const float> xs, std::span<const float> ys,
@@ -523,6 +525,7 @@ TentacleZones::TentacleZones(std::span<const double> curvatures, const ZoneConfi
     : impl_(std::make_shared<const Impl>(curvatures, zones)) {}
 
 std::size_t TentacleZones::size() const { return impl_->curvatures.size(); }
+std::span<const double> TentacleZones::curvatures() const { return impl_->curvatures; }
 
 ZoneContactKeys TentacleZones::point_keys(std::size_t t, std::span<const float> xs, std::span<const float> ys,
                                           std::span<const PointRun> runs) const {
@@ -533,7 +536,10 @@ ZoneContactKeys TentacleZones::point_keys(std::size_t t, std::span<const float> 
 void TentacleZones::add_edge_contacts(std::span<const Segment> edges, std::span<ZoneContactKeys> keys) const {
   const Impl& z = *impl_;
   if (edges.empty()) return;
-  for (std::size_t c = 0; c < z.chunks.size(); ++c) add_chunk_edge_contacts(z.chunks[c], z.curvatures, c * kLanes, z.zones, edges, keys);
+  const auto add_straight = [&](std::size_t t, ZoneContactKeys& key) {
+    add_straight_edge_contacts(z.collision[t], z.warning[t], edges, key);
+  };
+  for (std::size_t c = 0; c < z.chunks.size(); ++c) add_chunk_edge_contacts(z.chunks[c], z.curvatures, c * kLanes, edges, keys, add_straight);
 }
 
 void free_lengths_from_keys(std::span<const double> curvatures, const ZoneConfig& zones, std::span<const ZoneContactKeys> keys,

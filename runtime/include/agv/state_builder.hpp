@@ -74,8 +74,7 @@ class StateBuilder {
   void collect_near_edges(const GlobalPath& path, const BodyFrame& frame);
 
   StateSpec spec_;
-  std::vector<double> curvatures_;          // of the reference tentacles (eq. 2), computed once
-  TentacleZones reference_zones_;           // their zones D_s and D_b
+  TentacleZones reference_zones_;           // the reference tentacles' (eq. 2) curvatures and zones D_s and D_b
   // Per reference tentacle and sector: how far from the scanner D_b reaches
   // along the sector's beams [m] (-inf: not at all), so that the zones' point
   // pass skips sectors whose nearest return is farther (most, in an aisle).

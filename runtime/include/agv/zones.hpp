@@ -85,6 +85,7 @@ class TentacleZones {
  public:
   TentacleZones(std::span<const double> curvatures, const ZoneConfig& zones);
   std::size_t size() const;
+  std::span<const double> curvatures() const;
   ZoneContactKeys point_keys(std::size_t t, std::span<const float> xs, std::span<const float> ys, std::span<const PointRun> runs) const;
   void add_edge_contacts(std::span<const Segment> edges, std::span<ZoneContactKeys> keys) const;  // keys.size() == size()
 

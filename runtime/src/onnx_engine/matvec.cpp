@@ -90,14 +90,14 @@ AGV_OP Mask mask(int count) { return _mm256_cmpgt_epi32(_mm256_set1_epi32(count)
 
 }  // namespace
 
-Result<MatVecIsa> matvec_isa(const std::string& wanted) {
+Result<CpuIsa> matvec_isa(const std::string& wanted) {
   if (const Result<CpuIsa>& cap = max_cpu_isa(); !cap.ok()) return cap.status();
   if (wanted == "auto") {
-    for (MatVecIsa isa : {MatVecIsa::avx512, MatVecIsa::avx2})
+    for (CpuIsa isa : {CpuIsa::avx512, CpuIsa::avx2})
       if (cpu_runs(isa)) return isa;
-    return MatVecIsa::portable;
+    return CpuIsa::portable;
   }
-  for (MatVecIsa isa : {MatVecIsa::avx512, MatVecIsa::avx2, MatVecIsa::portable}) {
+  for (CpuIsa isa : {CpuIsa::avx512, CpuIsa::avx2, CpuIsa::portable}) {
     if (wanted != to_string(isa)) continue;
     if (!cpu_runs(isa))
       return Status{StatusCode::unsupported, "kernels '" + wanted + "': this CPU does not have them, or AGV_MAX_CPU_ISA forbids them"};
@@ -106,12 +106,12 @@ Result<MatVecIsa> matvec_isa(const std::string& wanted) {
   return Status{StatusCode::invalid_argument, "kernels '" + wanted + "': expected auto, avx512, avx2 or portable"};
 }
 
-PackedMatVec pack_matvec(const Eigen::MatrixXf& W, const Eigen::VectorXf& b, MatVecIsa isa) {
+PackedMatVec pack_matvec(const Eigen::MatrixXf& W, const Eigen::VectorXf& b, CpuIsa isa) {
   PackedMatVec m;
   m.isa = isa;
   m.N = static_cast<int>(W.rows()), m.K = static_cast<int>(W.cols());
   m.by_rows = m.N < kNarrow;
-  m.block = isa == MatVecIsa::avx2 ? 64 : 128;  // 8 vector registers of accumulators
+  m.block = isa == CpuIsa::avx2 ? 64 : 128;  // 8 vector registers of accumulators
   m.w.resize(static_cast<std::size_t>(W.size()));
   std::size_t i = 0;
   if (m.by_rows) {
@@ -128,8 +128,8 @@ PackedMatVec pack_matvec(const Eigen::MatrixXf& W, const Eigen::VectorXf& b, Mat
 
 void PackedMatVec::run(const float* x, float* y) const {
 #if defined(__x86_64__)
-  if (isa == MatVecIsa::avx512) return avx512::run(*this, x, y);
-  if (isa == MatVecIsa::avx2) return avx2::run(*this, x, y);
+  if (isa == CpuIsa::avx512) return avx512::run(*this, x, y);
+  if (isa == CpuIsa::avx2) return avx2::run(*this, x, y);
 #endif
   portable(*this, x, y);
 }

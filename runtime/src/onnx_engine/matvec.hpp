@@ -18,15 +18,13 @@
 
 namespace agv::onnx_rt {
 
-using MatVecIsa = CpuIsa;
-
 // "auto" (the best this CPU runs, under AGV_MAX_CPU_ISA: cpu_isa.hpp),
 // "avx512", "avx2" or "portable"; a named one the CPU lacks (or the cap
 // forbids) is refused, and so is every one under an invalid cap.
-Result<MatVecIsa> matvec_isa(const std::string& wanted);
+Result<CpuIsa> matvec_isa(const std::string& wanted);
 
 struct PackedMatVec {
-  MatVecIsa isa = MatVecIsa::portable;
+  CpuIsa isa = CpuIsa::portable;
   int N = 0, K = 0;
   bool by_rows = false;
   int block = 0;         // rows per block (the kernel's register tile), by columns
@@ -37,6 +35,6 @@ struct PackedMatVec {
 };
 
 // W: N x K, b: N or empty.
-PackedMatVec pack_matvec(const Eigen::MatrixXf& W, const Eigen::VectorXf& b, MatVecIsa isa);
+PackedMatVec pack_matvec(const Eigen::MatrixXf& W, const Eigen::VectorXf& b, CpuIsa isa);
 
 }  // namespace agv::onnx_rt

@@ -95,7 +95,7 @@ Status compile_gemm(const NodeCompiler& c) {
     }
     p.folded = true;
     if (p.M == 1) {  // one state per run: the packed kernel of this CPU
-      AGV_ASSIGN_OR_RETURN(const MatVecIsa isa, matvec_isa(c.options().kernels));
+      AGV_ASSIGN_OR_RETURN(const CpuIsa isa, matvec_isa(c.options().kernels));
       p.matvec = pack_matvec(p.W, p.b, isa);
       p.use_matvec = true;
     }
