@@ -4,26 +4,33 @@
 #include <cmath>
 
 #include "agv/geometry.hpp"
+#include "agv/kinematics.hpp"
 
 namespace agv {
 namespace {
 
 constexpr double kAtRest = 0.01;  // [m]: a standing AGV that has moved farther still rolls
+constexpr double kStrip = 0.05;   // [m] of the rear face's sweep tested at a time
+
+// How deep p lies in the box: its distance to the nearest face, < 0 outside.
+double depth_in(const Box& b, Vec2 p) { return std::min({p.x - b.x_min, b.x_max - p.x, p.y - b.y_min, b.y_max - p.y}); }
 
 }  // namespace
 
 BackUp::BackUp(const BackUpConfig& cfg, const StateSpec& spec, double body_front)
     : memory_(cfg.memory, spec.laser.beams),
       body_{-cfg.body_rear, body_front, -0.5 * spec.zones.collision.width, 0.5 * spec.zones.collision.width},
+      near_(static_cast<std::size_t>(spec.laser.beams) + memory_.capacity()),
       range_at_stop_(static_cast<std::size_t>(spec.sectors)) {}
 
-std::optional<double> BackUp::step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
-                                   const StateBuilder& builder) {
+std::optional<BackUpMove> BackUp::step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
+                                       const StateBuilder& builder) {
   if (!cfg.enabled) return std::nullopt;  // nor is the memory kept: switched on later, it backs up once it has a trail
   memory_.record(pose, builder.points_x(), builder.points_y(), stamp);
   if (backing_) {
     const double left = distance_ - norm(pose.position() - from_);
-    if (left > 0.0 && rear_clear(cfg, pose, stamp, left, builder)) return cfg.speed;
+    if (left > 0.0 && free_behind(cfg, pose, stamp, move_.curvature, left + cfg.margin, builder) >= left + cfg.margin - 1e-9)
+      return move_;
     backing_ = have_stop_ranges_ = false;  // done: the planner's turn, a new stop starts afresh
     return std::nullopt;
   }
@@ -39,18 +46,34 @@ std::optional<double> BackUp::step(const BackUpConfig& cfg, const Pose2& pose, d
     have_stop_ranges_ = true;
     stop_position_ = pose.position();
   }
-  if (!((shut && cfg.when_shut) || something_approaches(cfg, builder))) return std::nullopt;
-  distance_ = clear_distance(cfg, pose, stamp, builder);
+  const bool out_of_dead_end = shut && cfg.when_shut;
+  if (!(out_of_dead_end || something_approaches(cfg, builder))) return std::nullopt;
+  move_ = {cfg.speed, 0.0};
+  distance_ = clear_distance(cfg, pose, stamp, 0.0, builder);
+  // Out of a dead end the way it came, where that is clear at least as far
+  // as straight back. Away from something coming at it, straight: an arc
+  // swings the rear sideways, across the way of a mover beside it.
+  if (const auto k = out_of_dead_end && cfg.along_trail ? trail_curvature(cfg, pose, stamp) : std::nullopt; k && *k != 0.0)
+    if (const double d = clear_distance(cfg, pose, stamp, *k, builder); d > 0.0 && d >= distance_) move_.curvature = *k, distance_ = d;
   if (distance_ <= 0.0) return std::nullopt;
   backing_ = true;
   from_ = pose.position();
-  return cfg.speed;
+  return move_;
 }
 
-double BackUp::clear_distance(const BackUpConfig& cfg, const Pose2& pose, double stamp, const StateBuilder& builder) const {
+std::optional<double> BackUp::trail_curvature(const BackUpConfig& cfg, const Pose2& pose, double stamp) const {
+  const std::optional<Vec2> p = memory_.trail_behind(pose, cfg.distance, stamp);
+  if (!p) return std::nullopt;
+  // The circle through o, tangent to the heading there, through p (as pure
+  // pursuit's): x^2 + (y - 1/k)^2 = 1/k^2 gives k = 2 y / |p|^2.
+  return std::clamp(2.0 * p->y / norm2(*p), -cfg.max_curvature, cfg.max_curvature);
+}
+
+double BackUp::clear_distance(const BackUpConfig& cfg, const Pose2& pose, double stamp, double curvature, const StateBuilder& builder) {
+  const double free = free_behind(cfg, pose, stamp, curvature, cfg.distance + cfg.margin, builder);
   const double step = std::max(cfg.distance_step, 0.01);  // a step of 0 would never end
   for (double d = cfg.distance; d >= cfg.min_distance - 1e-9; d -= step)
-    if (rear_clear(cfg, pose, stamp, d, builder)) return d;
+    if (d + cfg.margin <= free + 1e-9) return d;
   return 0.0;
 }
 
@@ -63,14 +86,33 @@ bool BackUp::something_approaches(const BackUpConfig& cfg, const StateBuilder& b
   return false;
 }
 
-bool BackUp::rear_clear(const BackUpConfig& cfg, const Pose2& pose, double stamp, double length, const StateBuilder& builder) const {
-  const Box swept{-cfg.body_rear - length - cfg.margin, -cfg.body_rear, body_.y_min, body_.y_max};
+double BackUp::free_behind(const BackUpConfig& cfg, const Pose2& pose, double stamp, double curvature, double limit,
+                           const StateBuilder& builder) {
+  // What could come into the body's footprint: no farther from o than the
+  // footprint's far corner after o backs `limit` (along the arc: at least the chord).
+  const double half_width = std::max(-body_.y_min, body_.y_max);
+  const double reach = std::max(body_.x_max, -body_.x_min + limit);
+  const double radius2 = reach * reach + half_width * half_width;
+  std::size_t n = 0;
   const auto xs = builder.points_x(), ys = builder.points_y();
-  for (std::size_t i = 0; i < xs.size(); ++i)
-    if (contains(swept, {xs[i], ys[i]})) return false;
-  if (memory_.return_in(pose, swept, stamp)) return false;
-  // The centre line of the body's rear face, back to the swept box's end.
-  return memory_.came_along(pose, {-cfg.body_rear, 0.0}, {swept.x_min, 0.0}, body_, stamp);
+  for (std::size_t i = 0; i < xs.size() && n < near_.size(); ++i)
+    if (const Vec2 p{xs[i], ys[i]}; norm2(p) <= radius2) near_[n++] = p;  // (NaN: not a return, fails)
+  n += memory_.returns_near(pose, std::sqrt(radius2), stamp, std::span(near_).subspan(n));
+  // Strip by strip along the arc: a return that lies deeper in the footprint
+  // once o has backed the strip than where the AGV stands ends it: one the
+  // rear face sweeps over, or on an arc one beside the body as it turns. (A
+  // return already inside, at the front face or a flank, that backing
+  // straight leaves where it is or takes away from is no reason to stay.)
+  const int strips = static_cast<int>(std::ceil(limit / kStrip - 1e-9));
+  for (int j = 0; j < strips; ++j) {
+    const double back = j * kStrip, length = std::min(kStrip, limit - back);
+    const BodyFrame after(drive_arc(Pose2{}, curvature, -(back + length)));  // in the body frame of `pose`
+    for (std::size_t i = 0; i < n; ++i)
+      if (const double d = depth_in(body_, after.of(near_[i])); d > 0.0 && d > depth_in(body_, near_[i]) + 1e-9) return back;
+    if (!memory_.came_along(drive_arc(pose, curvature, -back), {-cfg.body_rear, 0.0}, {-cfg.body_rear - length, 0.0}, body_, stamp))
+      return back;
+  }
+  return limit;
 }
 
 }  // namespace agv

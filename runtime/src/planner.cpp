@@ -156,7 +156,7 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   // Something coming at the waiting AGV (or, with back_up.when_shut, the way
   // ahead shut): back up.
   if (const auto back = back_up_.step(cfg_.back_up, pose, stamp, d.speed == 0.0 || held, recovery.shut, builder_)) {
-    d.tentacle = d.action.family.middle(), d.curvature = 0.0, d.speed = -*back;
+    d.tentacle = d.action.family.middle(), d.curvature = back->curvature, d.speed = -back->speed;
     d.reason = DecisionReason::backing_up;
   }
   // The path says where to go only near it and before its end.

@@ -60,16 +60,30 @@ bool RearMemory::came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, 
   return true;
 }
 
-bool RearMemory::return_in(const Pose2& pose, const Box& box, double stamp) const {
+std::size_t RearMemory::returns_near(const Pose2& pose, double radius, double stamp, std::span<Vec2> out) const {
   const BodyFrame frame(pose);
+  const double radius2 = radius * radius;
+  std::size_t n = 0;
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     const Frame& f = frames_[k];
     if (f.stamp < 0.0 || stamp - f.stamp > cfg_.keep_for || f.stamp > stamp) continue;
     const Vec2* p = points_.data() + static_cast<std::ptrdiff_t>(k) * beams_;
-    for (int i = 0; i < f.count; ++i)
-      if (contains(box, frame.of(p[i]))) return true;
+    for (int i = 0; i < f.count && n < out.size(); ++i)
+      if (norm2(p[i] - frame.origin) <= radius2) out[n++] = frame.of(p[i]);
   }
-  return false;
+  return n;
+}
+
+std::optional<Vec2> RearMemory::trail_behind(const Pose2& pose, double reach, double stamp) const {
+  const int cap = static_cast<int>(trail_.size());
+  const BodyFrame frame(pose);
+  for (int i = 0; i < trail_count_; ++i) {
+    const int at = (trail_next_ + cap - 1 - i) % cap;
+    if (stamp - trail_stamp_[at] > cfg_.keep_for || trail_stamp_[at] > stamp) continue;
+    const Vec2 p = frame.of(trail_[at].position());
+    if (p.x < 0.0 && norm2(p) >= reach * reach) return p;
+  }
+  return std::nullopt;
 }
 
 }  // namespace agv

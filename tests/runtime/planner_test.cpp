@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "agv/kinematics.hpp"
 #include "agv/model_contract.hpp"
 #include "agv/safety_shield.hpp"
 #include "agv/testing/alloc_counter.hpp"
@@ -551,6 +552,56 @@ TEST(Planner, BacksUpAsFarAsIsClear) {
   PlannerConfig whole = cfg;
   whole.back_up.min_distance = whole.back_up.distance;
   EXPECT_EQ(backed(whole, post), 0.0) << "no shorter back-up than min_distance";
+}
+
+// An AGV that came in round a bend backs out along the way it came (the arc
+// its trail gives), not straight back off its trail, and so backs farther.
+TEST(Planner, BacksUpAlongTheWayItCame) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  std::vector<float> stop = straight_ahead(cfg);
+  stop.back() = 1.0f;
+  const std::vector<Circle> wall{{{2.55, -0.6}, 0.3}, {{2.55, 0.0}, 0.3}, {{2.55, 0.6}, 0.3}};
+  struct Backed {
+    double curvature = 0.0, distance = 0.0;  // of its first back-up
+    std::size_t allocations = 0;             // by the decisions that stood and backed up
+  };
+  // A left quarter circle of radius 1 m from (1, 1) heading -y to (2, 0)
+  // heading +x, shut in there by the wall; it drives what it is told.
+  auto back_up = [&](const PlannerConfig& c) {
+    auto planner = std::move(Planner::create(compile(constant_actor(c, stop)), c)).value();
+    double t = 100.0;
+    for (int i = 0; i <= 40; ++i, t += 0.1) {
+      const double a = -M_PI / 2 + M_PI / 2 * i / 40;
+      const Pose2 pose{2.0 + std::sin(a), 1.0 - std::cos(a), a};
+      planner.decide(scan_of(c, pose, wall), pose, path, 0.0, -1.0, t);
+    }
+    Pose2 pose{2.0, 0.0, 0.0};
+    double speed = 0.0;
+    Backed out;
+    bool started = false;
+    for (int i = 0; i < 80; ++i, t += 0.1) {
+      const std::vector<float> scan = scan_of(c, pose, wall);
+      const std::size_t before = testing::allocations();
+      const Decision d = planner.decide(scan, pose, path, speed, -1.0, t);
+      out.allocations += testing::allocations() - before;
+      if (d.reason != DecisionReason::backing_up && started) break;
+      if (d.reason == DecisionReason::backing_up) started = true, out.curvature = d.curvature, out.distance += -0.1 * d.speed;
+      speed = d.speed;
+      pose = drive_arc(pose, d.curvature, 0.1 * speed);
+    }
+    return out;
+  };
+  const Backed along = back_up(cfg);
+  EXPECT_NEAR(along.curvature, 1.0, 0.02) << "the circle it came along";
+  EXPECT_NEAR(along.distance, cfg.back_up.distance, 0.021) << "the whole distance: it stays on its trail";
+  EXPECT_EQ(along.allocations, 0u);
+  PlannerConfig straight = cfg;
+  straight.back_up.along_trail = false;
+  const Backed off = back_up(straight);
+  EXPECT_EQ(off.curvature, 0.0);
+  EXPECT_GT(off.distance, 0.0);
+  EXPECT_LT(off.distance, along.distance - 0.05) << "straight back leaves the trail sooner";
 }
 
 // A stop for something closing in fast holds for shield.closing_hold: a

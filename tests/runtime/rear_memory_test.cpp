@@ -42,13 +42,43 @@ TEST(RearMemory, ReturnsAreRememberedInTheWorldFrame) {
   m.record({0.0, 0.0, 0.0}, xs, ys, 0.0);
   const double t = drive(m, 0.05, 1.5, 0.1);
   const Pose2 here{1.5, 0.0, 0.0};
-  EXPECT_TRUE(m.return_in(here, {-0.7, -0.3, -0.1, 0.1}, t)) << "the post is now 0.5 m behind";
-  EXPECT_FALSE(m.return_in(here, {-0.4, -0.1, -0.1, 0.1}, t));
-  EXPECT_FALSE(m.return_in(here, {-0.7, -0.3, -0.1, 0.1}, t + 31.0)) << "forgotten after keep_for";
+  std::vector<Vec2> out(m.capacity());
+  ASSERT_EQ(m.returns_near(here, 1.0, t, out), 1u) << "seen once (the other beam saw nothing)";
+  EXPECT_NEAR(out[0].x, -0.5, 1e-9) << "the post is now 0.5 m behind";
+  EXPECT_NEAR(out[0].y, 0.0, 1e-9);
+  EXPECT_EQ(m.returns_near(here, 0.4, t, out), 0u) << "farther than 0.4 m";
+  EXPECT_EQ(m.returns_near({1.5, 0.0, M_PI / 2}, 1.0, t, out), 1u);
+  EXPECT_NEAR(out[0].y, 0.5, 1e-9) << "in the frame of the pose asked about: facing +y, the post (at -x) is on its left";
+  EXPECT_EQ(m.returns_near(here, 1.0, t + 31.0, out), 0u) << "forgotten after keep_for";
+  EXPECT_EQ(m.returns_near(here, 1.0, t, std::span(out).first(0)), 0u) << "no more than fit";
   // Returns beyond `reach` are not kept.
   RearMemory near(RearMemoryConfig{.reach = 0.5}, 2);
   near.record({0.0, 0.0, 0.0}, xs, ys, 0.0);
-  EXPECT_FALSE(near.return_in({0.0, 0.0, 0.0}, {0.9, 1.1, -0.1, 0.1}, 0.0));
+  EXPECT_EQ(near.returns_near({0.0, 0.0, 0.0}, 2.0, 0.0, out), 0u);
+}
+
+// The trail behind a pose: where o was `reach` back along the way it came,
+// round a bend too.
+TEST(RearMemory, TheTrailBehindFollowsTheWayItCame) {
+  RearMemory m(RearMemoryConfig{}, 1);
+  const std::vector<float> none(1, kNone);
+  // A quarter circle of radius 1 m to the left, from (0, -1) heading +x to (1, 0) heading +y.
+  double t = 0.0;
+  Pose2 pose;
+  for (int i = 0; i <= 40; ++i, t += 0.1) {
+    const double a = M_PI / 2 * i / 40;
+    pose = {std::sin(a), -std::cos(a), a};
+    m.record(pose, none, none, t);
+  }
+  t -= 0.1;
+  const auto p = m.trail_behind(pose, 0.5, t);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_LT(p->x, 0.0);
+  EXPECT_NEAR(std::hypot(p->x, p->y), 0.5, 0.05) << "the newest pose at least 0.5 m back";
+  EXPECT_NEAR(2.0 * p->y / (p->x * p->x + p->y * p->y), 1.0, 0.05) << "on the circle it came along (curvature 1/m)";
+  EXPECT_FALSE(m.trail_behind(pose, 2.0, t).has_value()) << "longer than the trail";
+  EXPECT_FALSE(m.trail_behind({pose.x, pose.y, pose.theta + M_PI}, 0.5, t).has_value()) << "turned round: the trail lies ahead";
+  EXPECT_FALSE(m.trail_behind(pose, 0.5, t + 31.0).has_value()) << "forgotten after keep_for";
 }
 
 TEST(RearMemory, RecordsWithoutAllocating) {

@@ -1,4 +1,4 @@
-#include "sim/kinematics.hpp"
+#include "agv/kinematics.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/kinematics.hpp"
+#include "agv/kinematics.hpp"
 
 namespace agv::policies {
 namespace {
@@ -33,7 +33,7 @@ class TentacleRulePolicy : public Policy {
     for (int k = 0; k < fam.n; ++k) {
       if (free_s[k] > free_s[longest]) longest = k;
       if (free_s[k] < 1.0f) continue;  // D_s blocked
-      const Pose2 end = sim::drive_arc(in.pose, fam.curvature(k), horizon);
+      const Pose2 end = drive_arc(in.pose, fam.curvature(k), horizon);
       const PathProjection p = in.path.project(end.position());
       const double heading_error = wrap_angle(end.theta - std::atan2(p.tangent.y, p.tangent.x));
       const double cost = std::abs(p.lateral) + cfg_.heading_weight * std::abs(heading_error) +

@@ -4,7 +4,7 @@
 
 #include "config/yaml_section.hpp"
 #include "sim/completion.hpp"
-#include "sim/kinematics.hpp"
+#include "agv/kinematics.hpp"
 
 namespace agv::sim {
 namespace {

@@ -9,7 +9,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "files/atomic_file.hpp"
-#include "sim/kinematics.hpp"
+#include "agv/kinematics.hpp"
 
 namespace agv::viz {
 namespace {
@@ -36,7 +36,7 @@ std::vector<cv::Point> arc_points(const Frame& f, const Pose2& start, double cur
   std::vector<cv::Point> pts;
   const int n = 24;
   for (int i = 0; i <= n; ++i) {
-    const Pose2 p = sim::drive_arc(start, curvature, length * i / n);
+    const Pose2 p = drive_arc(start, curvature, length * i / n);
     pts.push_back(f(p.position() + offset * Vec2{-std::sin(p.theta), std::cos(p.theta)}));
   }
   return pts;

@@ -2,7 +2,13 @@
 // Backing up (after Nav2's BackUp behaviour): tentacles only drive forwards,
 // so an AGV facing a dead end (an obstacle beside a wall, another AGV nose to
 // nose in the one gap) or something driving at it while it waits could
-// otherwise only stand. It backs straight up, at `speed` for up to `distance`:
+// otherwise only stand. It backs up at `speed` for up to `distance`, straight
+// or, out of a dead end, the way it came (`along_trail`: the arc from o back
+// to where its trail lies `distance` behind, where that is clear at least as
+// far; an AGV that came in round a bend or out of a swerve has no straight
+// way back over its trail). Away from a mover it backs straight: an arc
+// swings the rear sideways, across a mover's way (README: at-fault contacts).
+// It backs up:
 //   - when, while the AGV stands, the nearest return in a sector ahead has
 //     come `approach` nearer than when it stopped and lies within
 //     `approach_within` (something drives or walks at it; standing still
@@ -14,8 +20,9 @@
 //     AGVs, no collision, since the simulator's ego has its rear field too).
 // Only over ground its body came over within the rear memory's keep_for
 // (agv/rear_memory.hpp), and only while no return, remembered or in this
-// scan, lies in the box the body sweeps (D_s's width, `margin` beyond the
-// end). The laser sees nothing straight behind: what entered there unseen
+// scan, comes deeper into the body's footprint (D_s's width) as it backs:
+// what the rear face sweeps over, `margin` beyond the end, and on an arc what
+// the turning sides meet. The laser sees nothing straight behind: what entered there unseen
 // since the AGV drove through is the vehicle's rear safety field's to stop.
 #include <optional>
 #include <vector>
@@ -36,7 +43,16 @@ struct BackUpConfig {
   double margin = 0.1;           // [m] beyond the swept box's end
   double approach = 0.1;         // [m] nearer than when it stopped: something comes at the AGV
   double approach_within = 1.0;  // [m] of o
+  bool along_trail = true;       // out of a dead end, also along the arc the trail gives
+  double max_curvature = 2.0;    // [1/m] of that arc (R_min's 0.5 m: the tightest the AGV came in on)
   RearMemoryConfig memory;
+};
+
+// A back-up: reversing at `speed` (> 0) along the arc of `curvature` (the
+// AGV's o moves back along the circle it would drive forwards at it).
+struct BackUpMove {
+  double speed = 0.0;
+  double curvature = 0.0;
 };
 
 class BackUp {
@@ -46,25 +62,34 @@ class BackUp {
 
   // Once per decision, after StateBuilder::build and recovery. `standing`:
   // the AGV is stopped (or held); `shut`: recovery found no tentacle clear.
-  // The reversing speed (> 0) when it is to back up now.
-  std::optional<double> step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
-                             const StateBuilder& builder);
+  // The move when it is to back up now.
+  std::optional<BackUpMove> step(const BackUpConfig& cfg, const Pose2& pose, double stamp, bool standing, bool shut,
+                                 const StateBuilder& builder);
 
  private:
-  bool rear_clear(const BackUpConfig& cfg, const Pose2& pose, double stamp, double length, const StateBuilder& builder) const;
   bool something_approaches(const BackUpConfig& cfg, const StateBuilder& builder) const;
-  // The longest back-up, of distance, distance - distance_step, ... down to
-  // min_distance, whose rear is clear; 0 when none is.
-  double clear_distance(const BackUpConfig& cfg, const Pose2& pose, double stamp, const StateBuilder& builder) const;
+  // How far o can go back along the arc of `curvature`, up to `limit`: to
+  // the first strip after which the footprint takes in a return (in this
+  // scan or remembered) or its centre line leaves the trail.
+  double free_behind(const BackUpConfig& cfg, const Pose2& pose, double stamp, double curvature, double limit,
+                     const StateBuilder& builder);
+  // The longest back-up along `curvature`, of distance, distance -
+  // distance_step, ... down to min_distance, that is clear with `margin` to
+  // spare; 0 when none is.
+  double clear_distance(const BackUpConfig& cfg, const Pose2& pose, double stamp, double curvature, const StateBuilder& builder);
+  // The arc from o back to where the trail lies `distance` behind.
+  std::optional<double> trail_curvature(const BackUpConfig& cfg, const Pose2& pose, double stamp) const;
 
   RearMemory memory_;
   Box body_;  // the trail's footprint: D_s's width, from the rear face to the front
+  std::vector<Vec2> near_;  // returns near o for free_behind, body frame (room for all: no allocation)
   std::vector<float> range_at_stop_;  // sector minima where the AGV came to rest
   Vec2 stop_position_;
   bool have_stop_ranges_ = false;
   bool backing_ = false;
   Vec2 from_;
-  double distance_ = 0.0;  // of the back-up under way
+  BackUpMove move_;        // of the back-up under way
+  double distance_ = 0.0;  // its length
 };
 
 }  // namespace agv

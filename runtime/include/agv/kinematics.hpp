@@ -6,7 +6,7 @@
 
 #include "agv/vec2.hpp"
 
-namespace agv::sim {
+namespace agv {
 
 inline Pose2 drive_arc(const Pose2& p, double curvature, double distance) {
   const double dtheta = curvature * distance;
@@ -22,4 +22,4 @@ inline Pose2 drive_arc(const Pose2& p, double curvature, double distance) {
   return {p.x + c * fx - s * fy, p.y + s * fx + c * fy, wrap_angle(p.theta + dtheta)};
 }
 
-}  // namespace agv::sim
+}  // namespace agv

@@ -55,7 +55,7 @@ enum class DecisionReason {
   shield_stop,  // the shield found nothing safe, or something closing in: stop
   policy_stop,  // the actor chose to stop
   recovery,     // the AGV stood for recovery.stuck_after with a clear way: on the clear tentacle nearest the target
-  backing_up,   // straight back (speed < 0): the way ahead is shut, or something comes at the waiting AGV
+  backing_up,   // back the way it came, or straight (speed < 0): the way ahead is shut, or something comes at the waiting AGV
   driving,      // on the actor's tentacle, or the shield's nearest safe one (shield_intervened)
 };
 const char* to_string(DecisionReason r);
@@ -65,7 +65,7 @@ struct Decision {
   DecisionReason reason = DecisionReason::bad_input;
   int tentacle = 0;         // index in the action's family
   double curvature = 0.0;   // [1/m]
-  double speed = 0.0;       // [m/s]; 0 = stop, < 0 backing up (curvature 0)
+  double speed = 0.0;       // [m/s]; 0 = stop, < 0 backing up (along `curvature`: o moves back on its circle)
   bool stop = true;
   bool shield_intervened = false;
   int blind_sectors = 0;    // sectors of this scan too full of invalid beams to see (read as occupied)
