@@ -15,15 +15,16 @@ Vec2 arc_end(double curvature, double length) {
 
 // The tentacle whose D_s ends nearest `target`, of those whose D_s is clear
 // along its whole length, else of those clear for the braking distance.
-std::optional<RecoveryMove> best_clear(const RecoveryConfig& cfg, double braking, const StateBuilder& builder,
+std::optional<RecoveryMove> best_clear(const RecoveryConfig& cfg, const ShieldConfig& shield, const StateBuilder& builder,
                                        const TentacleFamily& family, Vec2 target) {
+  const double braking = shield.braking_distance(cfg.speed);
   const double length = builder.spec().zones.collision.length;
   for (const double needed : {length, std::min(length, braking)}) {
     std::optional<RecoveryMove> best;
     double best_d = std::numeric_limits<double>::infinity();
     for (int k = 0; k < family.n; ++k) {
       const double c = family.curvature(k);
-      if (builder.free_lengths_for(c).collision < needed) continue;
+      if (swept_free_length(shield, builder, c) < needed) continue;
       const double d = norm(arc_end(c, std::min(length, norm(target))) - target);
       if (d < best_d) best_d = d, best = RecoveryMove{k, c, cfg.speed};
     }
@@ -57,7 +58,7 @@ RecoveryStep Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shiel
     }
     if (stamp - standing_since_ < cfg.stuck_after) return {};
   }
-  auto move = best_clear(cfg, shield.braking_distance(cfg.speed), builder, family, target);
+  auto move = best_clear(cfg, shield, builder, family, target);
   if (!move) {
     reset();
     return {std::nullopt, true};

@@ -22,6 +22,16 @@ Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double 
   return fastest;
 }
 
+double swept_free_length(const ShieldConfig& cfg, const StateBuilder& builder, double curvature) {
+  const double free = builder.free_lengths_for(curvature).collision;
+  const Band& ds = builder.spec().zones.collision;
+  const double r = 1.0 / std::abs(curvature);  // +inf when straight: the sweep is the body's half width
+  const double sweep = std::isfinite(r) ? std::hypot(r + 0.5 * cfg.body_width, cfg.body_front) - r : 0.5 * cfg.body_width;
+  const double half = sweep + cfg.sweep_margin;
+  if (half <= 0.5 * ds.width || !(free > 0.0)) return free;
+  return std::min(free, builder.free_length_for(curvature, Band{2.0 * half, ds.length}));
+}
+
 ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action) {
   ShieldResult r{false, false, action.k, action.curvature, action.speed, {}};
   if (!cfg.enabled || action.stop) return r;
@@ -35,7 +45,7 @@ ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, 
   }
   const Band& ds = builder.spec().zones.collision;
   const double needed = std::min(cfg.braking_distance(action.speed), ds.length);
-  const double chosen_free = builder.free_lengths_for(action.curvature).collision;
+  const double chosen_free = swept_free_length(cfg, builder, action.curvature);
   if (chosen_free >= needed) return r;
 
   r.intervened = true;
@@ -52,7 +62,7 @@ ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, 
   double slow_speed = 0.0;
   for (int i = 0; i < fam.n; ++i) {
     const int k = order[i];
-    const double free = k == action.k ? chosen_free : builder.free_lengths_for(fam.curvature(k)).collision;
+    const double free = k == action.k ? chosen_free : swept_free_length(cfg, builder, fam.curvature(k));
     if (slow < 0 && cfg.slow_down) {
       const double v = std::min(action.speed, cfg.speed_for(free));
       if (v >= cfg.slow_min_speed) slow = k, slow_speed = v;

@@ -305,6 +305,10 @@ ZoneFreeLengths StateBuilder::free_lengths_for(double curvature) const {
   return free_lengths(curvature, spec_.zones, points_x(), points_y(), near_edges_);
 }
 
+double StateBuilder::free_length_for(double curvature, const Band& band) const {
+  return free_lengths(curvature, ZoneConfig{band, spec_.zones.warning}, points_x(), points_y(), near_edges_).collision;
+}
+
 Status StateBuilder::build(const Observation& obs, std::span<float> state) {
   if (state.size() != static_cast<std::size_t>(spec_.size()))
     return {StatusCode::invalid_argument, "state buffer holds " + std::to_string(state.size()) +

@@ -121,14 +121,24 @@ TEST(Planner, ShieldSwervesToTheNearestClearTentacle) {
 ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b, const Action& a) {
   ShieldResult r{false, false, a.k, a.curvature, a.speed, {}};
   const double length = b.spec().zones.collision.length, needed = std::min(cfg.braking_distance(a.speed), length);
-  if (b.free_lengths_for(a.curvature).collision >= needed) return r;
+  // D_s, and the band of the body's sweep (its front's outer corner on the
+  // circle of radius hypot(R + W_r/2, body_front)) with sweep_margin, where wider.
+  const auto free = [&](double curvature) {
+    double f = b.free_lengths_for(curvature).collision;
+    if (curvature == 0.0) return f;
+    const double r = 1.0 / std::abs(curvature);
+    const double width = 2.0 * (std::hypot(r + 0.5 * cfg.body_width, cfg.body_front) - r + cfg.sweep_margin);
+    if (width > b.spec().zones.collision.width) f = std::min(f, b.free_length_for(curvature, Band{width, length}));
+    return f;
+  };
+  if (free(a.curvature) >= needed) return r;
   r.intervened = true;
   for (const double threshold : {length, needed}) {
     int best = -1;
     double best_gap = std::numeric_limits<double>::infinity();
     for (int k = 0; k < a.family.n; ++k) {
       const double gap = std::abs(a.family.curvature(k) - a.curvature);
-      if (b.free_lengths_for(a.family.curvature(k)).collision >= threshold && gap < best_gap) best = k, best_gap = gap;
+      if (free(a.family.curvature(k)) >= threshold && gap < best_gap) best = k, best_gap = gap;
     }
     if (best >= 0) {
       r.k = best, r.curvature = a.family.curvature(best);
@@ -139,7 +149,7 @@ ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b
   double best_gap = std::numeric_limits<double>::infinity(), best_speed = 0.0;
   for (int k = 0; k < a.family.n && cfg.slow_down; ++k) {
     const double gap = std::abs(a.family.curvature(k) - a.curvature);
-    const double v = std::min(a.speed, cfg.speed_for(b.free_lengths_for(a.family.curvature(k)).collision));
+    const double v = std::min(a.speed, cfg.speed_for(free(a.family.curvature(k))));
     if (v >= cfg.slow_min_speed && gap < best_gap) best = k, best_gap = gap, best_speed = v;
   }
   if (best >= 0) {
@@ -186,6 +196,33 @@ TEST(Planner, TheShieldTakesWhatItsDefinitionTakes) {
   EXPECT_GT(short_swerves, 20) << "also where only the braking distance is clear";
   EXPECT_GT(slowed, 20) << "slow down";
   EXPECT_GT(stopped, 20) << "and stop";
+}
+
+// On the tightest tentacle (R_min 0.5 m) the body's front corner sweeps
+// 0.262 m from the arc, beyond D_s's 0.25 m: a post just outside D_s there
+// shortens the free length the shield goes by; one beyond the sweep does not.
+TEST(Planner, TheShieldCountsTheBodysSweepOnTightArcs) {
+  const PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  const Pose2 pose{2, 0, 0};
+  const double k = -2.0;  // right, about C = (0, -0.5) in the body frame
+  // D_s's and the shield's free lengths, with a post `radius` from C (none: 0).
+  auto free_with_post_at = [&](double radius) {
+    StateBuilder builder(cfg.spec);
+    builder.prepare(path);
+    std::vector<float> state(cfg.spec.size());
+    const double a = 40.0 * M_PI / 180.0;  // round the arc from o
+    std::vector<Circle> posts;
+    if (radius > 0.0) posts.push_back({{2.0 + radius * std::sin(a), -0.5 + radius * std::cos(a)}, 0.005});
+    EXPECT_TRUE(builder.build({scan_of(cfg, pose, posts), pose, 0.5, &path}, state).ok());
+    return std::pair{builder.free_lengths_for(k).collision, swept_free_length(cfg.shield, builder, k)};
+  };
+  const auto [ds_none, swept_none] = free_with_post_at(0.0);  // the aisle's edge ends both
+  const auto [ds_between, swept_between] = free_with_post_at(0.765);  // D_s reaches 0.75 from C, the corner 0.762 + 0.01
+  EXPECT_DOUBLE_EQ(ds_between, ds_none) << "outside D_s";
+  EXPECT_LT(swept_between, swept_none - 0.3) << "inside the sweep";
+  const auto [ds_beyond, swept_beyond] = free_with_post_at(0.79);
+  EXPECT_DOUBLE_EQ(swept_beyond, swept_none) << "beyond the sweep and its margin";
 }
 
 TEST(Planner, ShieldStopsWhenNothingIsClear) {

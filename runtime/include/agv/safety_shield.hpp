@@ -30,6 +30,8 @@ struct ShieldConfig {
   double max_deceleration = 0.5;  // [m/s^2]
   double latency = 0.1;           // [s]: one control period before braking starts
   double body_front = 0.3;        // [m] from o to the front face (L_r / 2)
+  double body_width = 0.4;        // [m] W_r (swept_free_length)
+  double sweep_margin = 0.01;     // [m] between the body's sweep and what it passes, at least
   double margin = 0.1;            // [m]
   bool motion_aware = true;
   double time_to_contact = 1.5;   // [s]
@@ -85,6 +87,15 @@ Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double 
 inline bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed) {
   return closing_in(cfg, builder, speed).sector >= 0;
 }
+
+// The free length along the tentacle of `curvature` the shield and recovery
+// go by: D_s's, or where the body's own sweep on that arc comes within
+// sweep_margin of D_s's sides, that of the band the sweep needs (the lesser).
+// On an arc of radius R the front's outer corner runs hypot(R + W_r/2,
+// body_front) - R from the arc: 0.262 m at R_min 0.5 m for the 0.6 x 0.4 m
+// body, outside D_s's 0.25 m, so on the tightest tentacles a clear D_s alone
+// let the corner touch what stood just beside it (README).
+double swept_free_length(const ShieldConfig& cfg, const StateBuilder& builder, double curvature);
 
 // `builder` holds the last scan and nearby edges (StateBuilder::build ran).
 ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action);

@@ -65,6 +65,8 @@ class StateBuilder {
   // Free lengths of D_s and D_b along any curvature against the last scan
   // and the nearby aisle edges.
   ZoneFreeLengths free_lengths_for(double curvature) const;
+  // The free length of another band in place of D_s (the shield's for the body's sweep).
+  double free_length_for(double curvature, const Band& band) const;
 
  private:
   void scan_to_points(std::span<const float> ranges, std::span<float> sector_min);
