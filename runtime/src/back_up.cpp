@@ -98,17 +98,22 @@ double BackUp::free_behind(const BackUpConfig& cfg, const Pose2& pose, double st
   for (std::size_t i = 0; i < xs.size() && n < near_.size(); ++i)
     if (const Vec2 p{xs[i], ys[i]}; norm2(p) <= radius2) near_[n++] = p;  // (NaN: not a return, fails)
   n += memory_.returns_near(pose, std::sqrt(radius2), stamp, std::span(near_).subspan(n));
-  // Strip by strip along the arc: a return that lies deeper in the footprint
-  // once o has backed the strip than where the AGV stands ends it: one the
-  // rear face sweeps over, or on an arc one beside the body as it turns. (A
-  // return already inside, at the front face or a flank, that backing
-  // straight leaves where it is or takes away from is no reason to stay.)
+  // Strip by strip along the arc: a return the footprint takes in once o has
+  // backed the strip ends it, one the rear face sweeps over or, on an arc, one
+  // beside the body as it turns. A return already inside the footprint where
+  // the AGV stands (at the front face, a flank, or one seen inside the body)
+  // is no reason to stay when backing straight, which takes the footprint
+  // away from it or past it; on an arc it ends the back-up once it lies
+  // deeper in, as the body turns into it.
+  const bool straight = curvature == 0.0;
   const int strips = static_cast<int>(std::ceil(limit / kStrip - 1e-9));
   for (int j = 0; j < strips; ++j) {
     const double back = j * kStrip, length = std::min(kStrip, limit - back);
     const BodyFrame after(drive_arc(Pose2{}, curvature, -(back + length)));  // in the body frame of `pose`
-    for (std::size_t i = 0; i < n; ++i)
-      if (const double d = depth_in(body_, after.of(near_[i])); d > 0.0 && d > depth_in(body_, near_[i]) + 1e-9) return back;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double now = depth_in(body_, near_[i]), then = depth_in(body_, after.of(near_[i]));
+      if (then > 0.0 && (now <= 0.0 || (!straight && then > now + 1e-9))) return back;
+    }
     if (!memory_.came_along(drive_arc(pose, curvature, -back), {-cfg.body_rear, 0.0}, {-cfg.body_rear - length, 0.0}, body_, stamp))
       return back;
   }

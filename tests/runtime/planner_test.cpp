@@ -589,6 +589,10 @@ TEST(Planner, BacksUpAsFarAsIsClear) {
   PlannerConfig whole = cfg;
   whole.back_up.min_distance = whole.back_up.distance;
   EXPECT_EQ(backed(whole, post), 0.0) << "no shorter back-up than min_distance";
+  // Returns remembered where the body stands now (a cart that has left since,
+  // seen inside the body; one at its flank) do not stop a straight back-up.
+  const std::vector<Circle> inside{Circle{{1.88, -0.06}, 0.01}, Circle{{2.0, 0.235}, 0.01}};
+  EXPECT_NEAR(backed(cfg, inside), cfg.back_up.distance, 0.021);
 }
 
 // An AGV that came in round a bend backs out along the way it came (the arc
