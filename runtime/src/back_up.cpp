@@ -86,38 +86,65 @@ bool BackUp::something_approaches(const BackUpConfig& cfg, const StateBuilder& b
   return false;
 }
 
+Box BackUp::sweep_bounds(double curvature, double limit) const {
+  Box b{0.0, 0.0, 0.0, 0.0};
+  const int strips = static_cast<int>(std::ceil(limit / kStrip - 1e-9));
+  for (int j = 0; j <= strips; ++j) {
+    const BodyFrame at(drive_arc(Pose2{}, curvature, -std::min(limit, j * kStrip)));
+    for (const Vec2 corner : {Vec2{body_.x_min, body_.y_min}, Vec2{body_.x_min, body_.y_max}, Vec2{body_.x_max, body_.y_min},
+                              Vec2{body_.x_max, body_.y_max}}) {
+      const Vec2 p = at.world(corner);
+      b = {std::min(b.x_min, p.x), std::max(b.x_max, p.x), std::min(b.y_min, p.y), std::max(b.y_max, p.y)};
+    }
+  }
+  // Between two strips' poses a corner moves less than a strip (plus the turn's share).
+  return {b.x_min - kStrip, b.x_max + kStrip, b.y_min - kStrip, b.y_max + kStrip};
+}
+
 double BackUp::free_behind(const BackUpConfig& cfg, const Pose2& pose, double stamp, double curvature, double limit,
                            const StateBuilder& builder) {
-  // What could come into the body's footprint: no farther from o than the
-  // footprint's far corner after o backs `limit` (along the arc: at least the chord).
-  const double half_width = std::max(-body_.y_min, body_.y_max);
-  const double reach = std::max(body_.x_max, -body_.x_min + limit);
-  const double radius2 = reach * reach + half_width * half_width;
-  std::size_t n = 0;
-  const auto xs = builder.points_x(), ys = builder.points_y();
-  for (std::size_t i = 0; i < xs.size() && n < near_.size(); ++i)
-    if (const Vec2 p{xs[i], ys[i]}; norm2(p) <= radius2) near_[n++] = p;  // (NaN: not a return, fails)
-  n += memory_.returns_near(pose, std::sqrt(radius2), stamp, std::span(near_).subspan(n));
-  // Strip by strip along the arc: a return the footprint takes in once o has
-  // backed the strip ends it, one the rear face sweeps over or, on an arc, one
-  // beside the body as it turns. A return already inside the footprint where
-  // the AGV stands (at the front face, a flank, or one seen inside the body)
-  // is no reason to stay when backing straight, which takes the footprint
-  // away from it or past it; on an arc it ends the back-up once it lies
-  // deeper in, as the body turns into it.
+  // A return the footprint takes in once o has backed a strip ends the
+  // back-up there: one the rear face sweeps over or, on an arc, one beside
+  // the body as it turns. A return already inside the footprint where the
+  // AGV stands (at the front face, a flank, or one seen inside the body) is
+  // no reason to stay when backing straight, which takes the footprint away
+  // from it or past it; on an arc it ends the back-up once it lies deeper
+  // in, as the body turns into it. Only returns in the box that holds the
+  // whole sweep are looked at (a few, of the thousands remembered).
   const bool straight = curvature == 0.0;
   const int strips = static_cast<int>(std::ceil(limit / kStrip - 1e-9));
-  for (int j = 0; j < strips; ++j) {
-    const double back = j * kStrip, length = std::min(kStrip, limit - back);
-    const BodyFrame after(drive_arc(Pose2{}, curvature, -(back + length)));  // in the body frame of `pose`
-    for (std::size_t i = 0; i < n; ++i) {
-      const double now = depth_in(body_, near_[i]), then = depth_in(body_, after.of(near_[i]));
-      if (then > 0.0 && (now <= 0.0 || (!straight && then > now + 1e-9))) return back;
+  const Box bounds = sweep_bounds(curvature, limit);
+  std::size_t n = 0;
+  const auto keep = [&](Vec2 p) { return contains(bounds, p) && !(straight && depth_in(body_, p) > 0.0); };
+  const auto xs = builder.points_x(), ys = builder.points_y();
+  for (std::size_t i = 0; i < xs.size() && n < near_.size(); ++i)
+    if (const Vec2 p{xs[i], ys[i]}; keep(p)) near_[n++] = p;  // (NaN: not a return, fails)
+  const std::size_t end = n + memory_.returns_in(pose, bounds, stamp, std::span(near_).subspan(n));
+  for (std::size_t i = n; i < end; ++i)
+    if (keep(near_[i])) near_[n++] = near_[i];
+  double free = limit;
+  if (straight) {
+    // The strip in which the rear face reaches the nearest return behind it.
+    for (std::size_t i = 0; i < n; ++i)
+      if (const Vec2 p = near_[i]; p.y > body_.y_min && p.y < body_.y_max && p.x < body_.x_min && body_.x_min - p.x < limit)
+        free = std::min(free, kStrip * std::floor((body_.x_min - p.x) / kStrip));
+  } else {
+    for (int j = 0; j < strips && free == limit; ++j) {
+      const double back = j * kStrip;
+      const BodyFrame after(drive_arc(Pose2{}, curvature, -std::min(limit, back + kStrip)));  // in the body frame of `pose`
+      for (std::size_t i = 0; i < n; ++i) {
+        const double now = depth_in(body_, near_[i]), then = depth_in(body_, after.of(near_[i]));
+        if (then > 0.0 && then > now + 1e-9) free = back;
+      }
     }
+  }
+  // Up to there, strip by strip, over the trail.
+  for (int j = 0; j * kStrip < free; ++j) {
+    const double back = j * kStrip, length = std::min(kStrip, free - back);
     if (!memory_.came_along(drive_arc(pose, curvature, -back), {-cfg.body_rear, 0.0}, {-cfg.body_rear - length, 0.0}, body_, stamp))
       return back;
   }
-  return limit;
+  return free;
 }
 
 }  // namespace agv

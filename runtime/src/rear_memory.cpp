@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace agv {
 
@@ -60,16 +61,24 @@ bool RearMemory::came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, 
   return true;
 }
 
-std::size_t RearMemory::returns_near(const Pose2& pose, double radius, double stamp, std::span<Vec2> out) const {
+std::size_t RearMemory::returns_in(const Pose2& pose, const Box& box, double stamp, std::span<Vec2> out) const {
   const BodyFrame frame(pose);
-  const double radius2 = radius * radius;
+  // The box's world-frame bounds first: two comparisons reject most returns
+  // before the rotation into the body frame.
+  Box world{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+            std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const Vec2 c : {Vec2{box.x_min, box.y_min}, Vec2{box.x_min, box.y_max}, Vec2{box.x_max, box.y_min}, Vec2{box.x_max, box.y_max}}) {
+    const Vec2 w = frame.world(c);
+    world = {std::min(world.x_min, w.x), std::max(world.x_max, w.x), std::min(world.y_min, w.y), std::max(world.y_max, w.y)};
+  }
   std::size_t n = 0;
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     const Frame& f = frames_[k];
     if (f.stamp < 0.0 || stamp - f.stamp > cfg_.keep_for || f.stamp > stamp) continue;
     const Vec2* p = points_.data() + static_cast<std::ptrdiff_t>(k) * beams_;
     for (int i = 0; i < f.count && n < out.size(); ++i)
-      if (norm2(p[i] - frame.origin) <= radius2) out[n++] = frame.of(p[i]);
+      if (contains(world, p[i]))
+        if (const Vec2 q = frame.of(p[i]); contains(box, q)) out[n++] = q;
   }
   return n;
 }

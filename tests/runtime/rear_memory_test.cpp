@@ -43,18 +43,19 @@ TEST(RearMemory, ReturnsAreRememberedInTheWorldFrame) {
   const double t = drive(m, 0.05, 1.5, 0.1);
   const Pose2 here{1.5, 0.0, 0.0};
   std::vector<Vec2> out(m.capacity());
-  ASSERT_EQ(m.returns_near(here, 1.0, t, out), 1u) << "seen once (the other beam saw nothing)";
+  const Box behind{-1.0, 0.0, -0.5, 0.5};
+  ASSERT_EQ(m.returns_in(here, behind, t, out), 1u) << "seen once (the other beam saw nothing)";
   EXPECT_NEAR(out[0].x, -0.5, 1e-9) << "the post is now 0.5 m behind";
   EXPECT_NEAR(out[0].y, 0.0, 1e-9);
-  EXPECT_EQ(m.returns_near(here, 0.4, t, out), 0u) << "farther than 0.4 m";
-  EXPECT_EQ(m.returns_near({1.5, 0.0, M_PI / 2}, 1.0, t, out), 1u);
+  EXPECT_EQ(m.returns_in(here, {-0.4, 0.0, -0.5, 0.5}, t, out), 0u) << "not within 0.4 m behind";
+  ASSERT_EQ(m.returns_in({1.5, 0.0, M_PI / 2}, {-0.1, 0.1, 0.0, 1.0}, t, out), 1u);
   EXPECT_NEAR(out[0].y, 0.5, 1e-9) << "in the frame of the pose asked about: facing +y, the post (at -x) is on its left";
-  EXPECT_EQ(m.returns_near(here, 1.0, t + 31.0, out), 0u) << "forgotten after keep_for";
-  EXPECT_EQ(m.returns_near(here, 1.0, t, std::span(out).first(0)), 0u) << "no more than fit";
+  EXPECT_EQ(m.returns_in(here, behind, t + 31.0, out), 0u) << "forgotten after keep_for";
+  EXPECT_EQ(m.returns_in(here, behind, t, std::span(out).first(0)), 0u) << "no more than fit";
   // Returns beyond `reach` are not kept.
   RearMemory near(RearMemoryConfig{.reach = 0.5}, 2);
   near.record({0.0, 0.0, 0.0}, xs, ys, 0.0);
-  EXPECT_EQ(near.returns_near({0.0, 0.0, 0.0}, 2.0, 0.0, out), 0u);
+  EXPECT_EQ(near.returns_in({0.0, 0.0, 0.0}, {-2.0, 2.0, -2.0, 2.0}, 0.0, out), 0u);
 }
 
 // The trail behind a pose: where o was `reach` back along the way it came,

@@ -73,6 +73,9 @@ class BackUp {
   // scan or remembered) or its centre line leaves the trail.
   double free_behind(const BackUpConfig& cfg, const Pose2& pose, double stamp, double curvature, double limit,
                      const StateBuilder& builder);
+  // A box (body frame) that holds the footprint wherever o is on the arc
+  // back to `limit`.
+  Box sweep_bounds(double curvature, double limit) const;
   // The longest back-up along `curvature`, of distance, distance -
   // distance_step, ... down to min_distance, that is clear with `margin` to
   // spare; 0 when none is.

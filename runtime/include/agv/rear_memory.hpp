@@ -41,14 +41,14 @@ class RearMemory {
   // some remembered trail pose at every point of the segment from `a` to `b`
   // (body frame of `pose`), sampled every trail_step: it came that way.
   bool came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, double stamp) const;
-  // The remembered returns within `radius` of the pose's position, into
-  // `out` in its body frame (as many as fit); how many were written.
-  std::size_t returns_near(const Pose2& pose, double radius, double stamp, std::span<Vec2> out) const;
+  // The remembered returns in `box` (body frame of `pose`), into `out` in
+  // that frame (as many as fit); how many were written.
+  std::size_t returns_in(const Pose2& pose, const Box& box, double stamp, std::span<Vec2> out) const;
   // The newest trail position at least `reach` from the pose's and behind it
   // (x < 0 in its body frame), in that frame: where the AGV's centre was
   // `reach` back along the way it came, which need not be straight.
   std::optional<Vec2> trail_behind(const Pose2& pose, double reach, double stamp) const;
-  // Room for every remembered return (returns_near's `out`).
+  // Room for every remembered return (returns_in's `out`).
   std::size_t capacity() const { return points_.size(); }
 
  private:
