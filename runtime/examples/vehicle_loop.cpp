@@ -5,6 +5,7 @@
 //
 // The scan here is drawn from one round obstacle so that the example runs on
 // its own; a vehicle passes its laser driver's ranges instead.
+#include <agv/kinematics.hpp>
 #include <agv/planner.hpp>
 
 #include <cmath>
@@ -51,12 +52,8 @@ int main(int argc, char** argv) {
     if (tick % 10 == 0)
       std::printf("tick %2d  x %5.2f y %+5.2f  tentacle %2d  curvature %+6.3f  speed %.2f%s  (%.1f us)\n", tick, pose.x, pose.y,
                   d.tentacle, d.curvature, d.speed, d.shield_intervened ? "  shield" : "", d.timings.total_us);
-    // The drive's job: follow the arc for 0.1 s.
-    const double s = d.speed * 0.1, dth = d.curvature * s;
-    const double fx = std::abs(dth) < 1e-9 ? s : std::sin(dth) / d.curvature;
-    const double fy = std::abs(dth) < 1e-9 ? 0.0 : (1 - std::cos(dth)) / d.curvature;
-    pose = {pose.x + std::cos(pose.theta) * fx - std::sin(pose.theta) * fy,
-            pose.y + std::sin(pose.theta) * fx + std::cos(pose.theta) * fy, pose.theta + dth};
+    // The drive's job: follow the arc for 0.1 s (backwards when speed < 0).
+    pose = agv::drive_arc(pose, d.curvature, d.speed * 0.1);
   }
   return 0;
 }
