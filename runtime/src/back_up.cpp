@@ -87,16 +87,9 @@ bool BackUp::something_approaches(const BackUpConfig& cfg, const StateBuilder& b
 }
 
 Box BackUp::sweep_bounds(double curvature, double limit) const {
-  Box b{0.0, 0.0, 0.0, 0.0};
+  Box b = body_;
   const int strips = static_cast<int>(std::ceil(limit / kStrip - 1e-9));
-  for (int j = 0; j <= strips; ++j) {
-    const BodyFrame at(drive_arc(Pose2{}, curvature, -std::min(limit, j * kStrip)));
-    for (const Vec2 corner : {Vec2{body_.x_min, body_.y_min}, Vec2{body_.x_min, body_.y_max}, Vec2{body_.x_max, body_.y_min},
-                              Vec2{body_.x_max, body_.y_max}}) {
-      const Vec2 p = at.world(corner);
-      b = {std::min(b.x_min, p.x), std::max(b.x_max, p.x), std::min(b.y_min, p.y), std::max(b.y_max, p.y)};
-    }
-  }
+  for (int j = 1; j <= strips; ++j) b = merge(b, outer_bounds(BodyFrame(drive_arc(Pose2{}, curvature, -std::min(limit, j * kStrip))), body_));
   // Between two strips' poses a corner moves less than a strip (plus the turn's share).
   return {b.x_min - kStrip, b.x_max + kStrip, b.y_min - kStrip, b.y_max + kStrip};
 }

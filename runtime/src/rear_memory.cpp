@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace agv {
 
@@ -53,7 +52,7 @@ bool RearMemory::came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, 
     bool covered = false;
     for (int i = 0; i < trail_count_ && !covered; ++i) {
       const int at = (trail_next_ + cap - 1 - i) % cap;
-      if (stamp - trail_stamp_[at] > cfg_.keep_for || trail_stamp_[at] > stamp) continue;
+      if (!remembered(trail_stamp_[at], stamp)) continue;
       covered = contains(body, to_body(trail_[at], p));
     }
     if (!covered) return false;
@@ -63,18 +62,13 @@ bool RearMemory::came_along(const Pose2& pose, Vec2 a, Vec2 b, const Box& body, 
 
 std::size_t RearMemory::returns_in(const Pose2& pose, const Box& box, double stamp, std::span<Vec2> out) const {
   const BodyFrame frame(pose);
-  // The box's world-frame bounds first: two comparisons reject most returns
+  // The box's world-frame bounds first: comparisons reject most returns
   // before the rotation into the body frame.
-  Box world{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-            std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  for (const Vec2 c : {Vec2{box.x_min, box.y_min}, Vec2{box.x_min, box.y_max}, Vec2{box.x_max, box.y_min}, Vec2{box.x_max, box.y_max}}) {
-    const Vec2 w = frame.world(c);
-    world = {std::min(world.x_min, w.x), std::max(world.x_max, w.x), std::min(world.y_min, w.y), std::max(world.y_max, w.y)};
-  }
+  const Box world = outer_bounds(frame, box);
   std::size_t n = 0;
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     const Frame& f = frames_[k];
-    if (f.stamp < 0.0 || stamp - f.stamp > cfg_.keep_for || f.stamp > stamp) continue;
+    if (f.stamp < 0.0 || !remembered(f.stamp, stamp)) continue;
     const Vec2* p = points_.data() + static_cast<std::ptrdiff_t>(k) * beams_;
     for (int i = 0; i < f.count && n < out.size(); ++i)
       if (contains(world, p[i]))
@@ -88,7 +82,7 @@ std::optional<Vec2> RearMemory::trail_behind(const Pose2& pose, double reach, do
   const BodyFrame frame(pose);
   for (int i = 0; i < trail_count_; ++i) {
     const int at = (trail_next_ + cap - 1 - i) % cap;
-    if (stamp - trail_stamp_[at] > cfg_.keep_for || trail_stamp_[at] > stamp) continue;
+    if (!remembered(trail_stamp_[at], stamp)) continue;
     const Vec2 p = frame.of(trail_[at].position());
     if (p.x < 0.0 && norm2(p) >= reach * reach) return p;
   }

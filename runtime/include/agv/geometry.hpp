@@ -1,6 +1,7 @@
 #pragma once
 // Exact 2D primitives shared by the runtime and the simulator: ray casts,
 // segment clipping against an axis-aligned box, circle/box overlap.
+#include <algorithm>
 #include <optional>
 
 #include "agv/vec2.hpp"
@@ -24,6 +25,18 @@ struct Box {
 
 // Whether p lies in the closed box; false for a NaN coordinate.
 inline bool contains(const Box& b, Vec2 p) { return p.x >= b.x_min && p.x <= b.x_max && p.y >= b.y_min && p.y <= b.y_max; }
+
+// The smallest box holding both.
+inline Box merge(const Box& a, const Box& b) {
+  return {std::min(a.x_min, b.x_min), std::max(a.x_max, b.x_max), std::min(a.y_min, b.y_min), std::max(a.y_max, b.y_max)};
+}
+
+// The smallest box of the outer frame holding `box` of the body frame `frame`.
+inline Box outer_bounds(const BodyFrame& frame, const Box& box) {
+  const Vec2 a = frame.world({box.x_min, box.y_min}), b = frame.world({box.x_min, box.y_max});
+  const Vec2 c = frame.world({box.x_max, box.y_min}), d = frame.world({box.x_max, box.y_max});
+  return {std::min({a.x, b.x, c.x, d.x}), std::max({a.x, b.x, c.x, d.x}), std::min({a.y, b.y, c.y, d.y}), std::max({a.y, b.y, c.y, d.y})};
+}
 
 // Distance t >= 0 along the unit direction `dir` from `origin` to the first
 // point of the circle's boundary; nullopt when the ray misses. A ray that

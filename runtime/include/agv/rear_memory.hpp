@@ -52,6 +52,9 @@ class RearMemory {
   std::size_t capacity() const { return points_.size(); }
 
  private:
+  // Whether something stamped `seen` is still remembered at `stamp` (a clock
+  // gone back forgets what lies ahead of it).
+  bool remembered(double seen, double stamp) const { return seen <= stamp && stamp - seen <= cfg_.keep_for; }
   struct Frame {
     double stamp = -1.0;
     int count = 0;
