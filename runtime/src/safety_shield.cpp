@@ -15,9 +15,11 @@ Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double 
     const double a = builder.sector_angle(static_cast<int>(k));
     const bool ahead = std::abs(a) <= cfg.ttc_half_angle, beside = !ahead && std::abs(a) <= cfg.side_half_angle;
     if (!(ahead && closing[k] >= cfg.min_closing_speed) && !(beside && closing[k] >= cfg.side_min_closing)) continue;
+    // Beside, what comes at the AGV itself, not what passes it (StateBuilder::sector_approach, at most closing[k]).
+    const double v = ahead ? closing[k] : builder.sector_approach(static_cast<int>(k));
+    if (beside && v < cfg.side_min_closing) continue;
     const double gap = range[k] - cfg.body_front;
-    if (gap / (closing[k] + std::max(0.0, speed * std::cos(a))) < cfg.time_to_contact && closing[k] > fastest.speed)
-      fastest = {closing[k], static_cast<int>(k)};
+    if (gap / (v + std::max(0.0, speed * std::cos(a))) < cfg.time_to_contact && v > fastest.speed) fastest = {v, static_cast<int>(k)};
   }
   return fastest;
 }

@@ -8,6 +8,9 @@
 namespace agv {
 namespace {
 
+constexpr int kApproachWindow = 12;      // beams either side searched for a return's previous place
+constexpr float kApproachMatch = 0.15f;  // [m]: 1.5 m/s for a scan; farther, it is another surface
+
 constexpr double kPoseSpeedTolerance = 0.2;  // [m/s] between the pose's change and the measured speed
 
 float clampf(double v, double lo, double hi) { return static_cast<float>(std::clamp(v, lo, hi)); }
@@ -41,6 +44,8 @@ StateBuilder::StateBuilder(const StateSpec& spec)
   predicted_.assign(static_cast<std::size_t>(spec_.sectors), 0.0f);
   previous_xs_.assign(static_cast<std::size_t>(n), std::numeric_limits<float>::quiet_NaN());
   previous_ys_.assign(static_cast<std::size_t>(n), std::numeric_limits<float>::quiet_NaN());
+  compared_xs_ = previous_xs_;
+  compared_ys_ = previous_ys_;
   moved_beam_.resize(n);
   moved_dist2_.resize(n);
   sector_of_beam_.resize(n);
@@ -158,6 +163,9 @@ void StateBuilder::update_motion(const Observation& obs, const BodyFrame& frame,
   }
   update_closing(obs, frame, usable ? dt : 0.0);
   std::copy(range_.begin(), range_.end(), previous_.begin());
+  // The scan this one was compared with stays for sector_approach; this one is the next's.
+  std::swap(compared_xs_, previous_xs_);
+  std::swap(compared_ys_, previous_ys_);
   std::copy_n(xs_.begin(), previous_xs_.size(), previous_xs_.begin());
   std::copy_n(ys_.begin(), previous_ys_.size(), previous_ys_.begin());
   previous_pose_ = obs.pose;
@@ -244,6 +252,46 @@ void StateBuilder::update_closing(const Observation& obs, const BodyFrame& frame
   const float far = static_cast<float>(0.999 * laser.range_max), inv_dt = static_cast<float>(1.0 / dt);
   for (int k = 0; k < sectors; ++k)
     if (laser_min_[k] < far && predicted_[k] < far) closing_[k] = std::max(0.0f, (predicted_[k] - laser_min_[k]) * inv_dt);
+  moved_ = {c, s, tx, ty, static_cast<float>(dt)};
+}
+
+// The sector's nearest laser return now, and the previous scan's return
+// nearest to it once taken into this frame (within kApproachWindow beams of
+// it: a step moves a return a few beams): the same surface a scan ago, had
+// it stood. How far the return came towards the scanner along its line of
+// sight is its own speed at the AGV. What moves across the line of sight
+// (an AGV passing beside, a cart along the wall) comes a few centimetres
+// sideways and reads as what it is, not as the sector's closing speed does
+// when it steps in front of a farther background. Never more than the
+// sector's closing speed: where the nearest return changes surface (a corner
+// coming into view) the match can be a point of another one. Where no
+// previous return lies within kApproachMatch of it (a part not seen a scan
+// ago), its approach is not known yet: 0, and the next scan tells.
+float StateBuilder::sector_approach(int k) const {
+  if (!(closing_[k] > 0.0f)) return 0.0f;
+  const LaserConfig& laser = spec_.laser;
+  const std::size_t first = sector_first_[k], end = sector_first_[k + 1];
+  std::size_t nearest = end;
+  float best = std::numeric_limits<float>::infinity();
+  for (std::size_t i = first; i < end; ++i) {
+    const float d2 = xs_[i] * xs_[i] + ys_[i] * ys_[i];  // NaN (no return) fails the test
+    if (d2 < best) best = d2, nearest = i;
+  }
+  if (nearest == end) return 0.0f;
+  const float px = xs_[nearest] - static_cast<float>(laser.mount.x), py = ys_[nearest] - static_cast<float>(laser.mount.y);
+  const int n = laser.beams, b = static_cast<int>(nearest);
+  float match = kApproachMatch * kApproachMatch, qx = 0.0f, qy = 0.0f;
+  bool found = false;
+  for (int i = std::max(0, b - kApproachWindow); i < std::min(n, b + kApproachWindow + 1); ++i) {
+    // The previous return as update_closing took it into this frame (NaN: none).
+    const float ux = moved_.tx + moved_.c * compared_xs_[i] - moved_.s * compared_ys_[i];
+    const float uy = moved_.ty + moved_.s * compared_xs_[i] + moved_.c * compared_ys_[i];
+    const float dx = ux - px, dy = uy - py, d2 = dx * dx + dy * dy;
+    if (d2 < match) match = d2, qx = ux, qy = uy, found = true;
+  }
+  if (!found) return 0.0f;
+  const float r = std::sqrt(px * px + py * py);
+  return std::clamp(((qx - px) * px + (qy - py) * py) / (r * moved_.dt), 0.0f, closing_[k]);
 }
 
 void StateBuilder::collect_near_edges(const GlobalPath& path, const BodyFrame& frame) {

@@ -417,6 +417,47 @@ TEST(Planner, TheShieldStopsForAPersonAtItsFlankNotForSomethingAsSlowAsAnAgv) {
   EXPECT_GT(run(ahead_only, 1.1).speed, 0.0) << "the flank unwatched";
 }
 
+// Abeam too: a person walking at the AGV's side stops it; an AGV passing
+// close beside it in the other direction, in front of the wall, does not,
+// though the sector's nearest return jumps nearer as it steps in, fast
+// enough for a stop (what the flank watch goes by is the return's own
+// approach, StateBuilder::sector_approach, not the sector's reading).
+TEST(Planner, TheShieldStopsForAPersonAbeamNotForAnAgvPassingInFrontOfTheWall) {
+  PlannerConfig cfg;
+  const ShieldConfig& sh = cfg.shield;
+  const GlobalPath path = straight_path();
+  const Circle wall{{0.0, 21.0}, 20.0};  // a wall 1 m to the left, as the laser sees it
+  struct Run {
+    bool stopped = false;          // any decision
+    bool sector_would_stop = false;  // by the sectors' closing speeds at the flank
+  };
+  auto run = [&](auto other_at, int steps) {
+    auto planner = std::move(Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg)).value();
+    Run r;
+    for (int i = 0; i < steps; ++i) {
+      const Pose2 pose{1.0 + 0.05 * i, 0, 0};
+      const Decision d = planner.decide(scan_of(cfg, pose, {wall, other_at(pose, i)}), pose, path, 0.5, -1.0, 0.1 * i);
+      r.stopped = r.stopped || d.speed == 0.0;
+      const StateBuilder& b = planner.state_builder();
+      for (int k = 0; k < cfg.spec.sectors; ++k) {
+        const double a = std::abs(b.sector_angle(k)), c = b.sector_closing()[k];
+        if (a > sh.ttc_half_angle && a <= sh.side_half_angle && c >= sh.side_min_closing &&
+            (b.sector_range()[k] - sh.body_front) / (c + 0.5 * std::cos(a)) < sh.time_to_contact)
+          r.sector_would_stop = true;
+      }
+    }
+    return r;
+  };
+  const double scanner_x = cfg.spec.laser.mount.x;
+  // Walking across the aisle at 1.1 m/s, straight at the scanner's side.
+  EXPECT_TRUE(run([&](const Pose2& p, int i) { return Circle{{p.x + scanner_x, 1.2 - 1.1 * 0.1 * i}, 0.25}; }, 4).stopped)
+      << "a person walking at its side abeam";
+  // Coming the other way at 0.5 m/s, 0.55 m to the left, from ahead of the scanner to abeam of it.
+  const Run passing = run([&](const Pose2& p, int i) { return Circle{{p.x + scanner_x + 0.6 - 0.1 * i, 0.55}, 0.2}; }, 7);
+  EXPECT_TRUE(passing.sector_would_stop) << "the sector's reading jumps as it steps in front of the wall";
+  EXPECT_FALSE(passing.stopped) << "but it passes";
+}
+
 // Every decision says why it drives or stops; at the end of its path the AGV
 // stops (it used to drive on), and far from its path too.
 TEST(Planner, DecisionsSayWhyTheyDriveOrStop) {

@@ -272,6 +272,42 @@ TEST(StateBuilderMotion, ADrivingAgvDoesNotSeeAStandingObstacleCloseIn) {
   EXPECT_NEAR(b.sector_closing()[ahead], 0.0, 0.05) << "but the box itself does not move";
 }
 
+// Something passing the standing AGV's flank along the aisle steps in front
+// of the wall behind it: its sector's nearest return jumps nearer, which
+// sector_closing reads as closing fast; sector_approach matches it to where
+// it was a scan ago and reads at most its own speed. A person walking at the
+// flank approaches at their speed in both.
+TEST(StateBuilderMotion, SomethingPassingBesideClosesItsSectorButDoesNotApproach) {
+  const StateSpec spec;
+  const GlobalPath path = straight_path();
+  const Pose2 pose{2, 0, 0};
+  const auto run = [&](Vec2 from, Vec2 velocity) {
+    StateBuilder b(spec);
+    b.set_lane_returns(false);  // the walls come as laser returns below
+    std::vector<float> state(spec.size());
+    double closing = 0.0, approach = 0.0;
+    for (int i = 0; i < 8; ++i) {
+      std::vector<float> scan = scan_of_edges(spec, path, pose);
+      const auto thing = scan_of_circle(spec, pose, from + (0.1 * i) * velocity, 0.25);
+      for (std::size_t j = 0; j < scan.size(); ++j) scan[j] = std::min(scan[j], thing[j]);
+      EXPECT_TRUE(b.build({scan, pose, 0.0, &path, -1, 0.1 * i}, state).ok());
+      for (int k = 0; k < spec.sectors; ++k) {
+        if (std::abs(b.sector_angle(k)) < 0.7) continue;  // beside
+        closing = std::max(closing, double{b.sector_closing()[k]});
+        approach = std::max(approach, double{b.sector_approach(k)});
+        EXPECT_LE(b.sector_approach(k), b.sector_closing()[k]) << "at most the sector's closing speed";
+      }
+    }
+    return std::pair{closing, approach};
+  };
+  const auto [passing_closing, passing_approach] = run({3.0, 0.6}, {-0.5, 0.0});  // a cart along the aisle, past the left flank
+  EXPECT_GT(passing_closing, 1.0) << "it steps in front of the wall";
+  EXPECT_LT(passing_approach, 0.55) << "but comes no faster than it drives (0.5 m/s, towards the scanner only before it is abeam)";
+  const auto [walking_closing, walking_approach] = run({2.5, 1.3}, {0.0, -1.0});  // a person walking at the left flank
+  EXPECT_NEAR(walking_approach, 1.0, 0.25);
+  EXPECT_GT(walking_closing, 0.75);
+}
+
 // The AGV's own turn is taken out of the closing speeds when its pose
 // changes as its speed says; a pose held fixed (the path in the body frame)
 // falls back to its speed alone.

@@ -14,10 +14,12 @@
 // motion taken out) faster than min_closing_speed, with less than
 // time_to_contact seconds until it reaches the body, stops the AGV: a person
 // walking into the aisle is waited for, whatever the policy chose. Beside
-// the heading (out to side_half_angle) only a return closing faster than an
-// AGV drives counts: a person walking at the AGV's flank from behind a wall
-// stops it, an AGV passing beside it does not. It stays a veto: the shield
-// never drives where the policy did not choose to.
+// the heading (out to side_half_angle, just past abeam) only a return that
+// itself comes at the AGV (StateBuilder::sector_approach: matched to where
+// it was a scan ago, so an AGV or cart passing beside, which steps in front
+// of the wall behind it, does not read as closing in) faster than an AGV
+// drives counts: a person walking at the AGV's flank stops it. It stays a
+// veto: the shield never drives where the policy did not choose to.
 #include <cmath>
 
 #include "agv/action.hpp"
@@ -37,7 +39,7 @@ struct ShieldConfig {
   double time_to_contact = 1.5;   // [s]
   double min_closing_speed = 0.3; // [m/s] of the return itself
   double ttc_half_angle = 0.7;    // [rad] either side of the heading
-  double side_half_angle = 1.2;  // [rad] beside it, out to here: only returns closing faster than side_min_closing
+  double side_half_angle = 1.6;  // [rad] beside it, out to here (92 deg: people walk into the flank abeam): only returns approaching faster than side_min_closing
   double side_min_closing = 0.6;  // [m/s]: faster than an AGV at cruise (hold_min_closing's reasoning)
   // A stop for a return closing faster than hold_min_closing that is still
   // there at the next scan lasts at least closing_hold (agv::Planner):

@@ -51,6 +51,17 @@ class StateBuilder {
   // or jumping) is not used: the AGV is then taken to move on an arc at its
   // speed and yaw rate (straight on when the yaw rate is unknown).
   std::span<const float> sector_closing() const { return closing_; }
+  // How fast each closing sector's nearest laser return itself came towards
+  // the scanner [m/s], at most sector_closing (0 where the sector does not
+  // close, or where that return lies farther than 0.15 m from every return
+  // of the previous scan: a part not seen before, told by the next scan):
+  // matched to the previous scan's return nearest to it, so something moving
+  // across the line of sight (an AGV passing beside) does not read as coming
+  // at the AGV, as it does in sector_closing when it steps in front of a
+  // farther background (which is what a person stepping out from behind a
+  // wall does too: the shield watches ahead with sector_closing, beside with
+  // this). Worked out when asked (a few dozen returns), for sector k.
+  float sector_approach(int k) const;
   // Whether the last closing speeds took the AGV's turn out too (its pose
   // changed as its speed says, or its yaw rate was given), not only its speed.
   bool own_motion_exact() const { return own_motion_exact_; }
@@ -106,8 +117,12 @@ class StateBuilder {
   std::vector<float> previous_, range_, closing_;
   std::vector<float> laser_min_, predicted_;          // [m] per sector: this scan's laser minima, the previous scan's moved here
   std::vector<float> previous_xs_, previous_ys_;      // the previous scan's returns, its body frame
+  std::vector<float> compared_xs_, compared_ys_;      // the scan the last build's closing speeds compared with
   std::vector<int> moved_beam_;                       // per previous return: the beam it lies on now, -1: none
   std::vector<float> moved_dist2_;                    // and its squared distance from the scanner now
+  struct {
+    float c = 1.0f, s = 0.0f, tx = 0.0f, ty = 0.0f, dt = 0.0f;  // how the last closing speeds took the previous returns into this frame
+  } moved_;
   Pose2 previous_pose_;
   bool own_motion_exact_ = false;
   int blind_sectors_ = 0;
