@@ -47,8 +47,12 @@ std::optional<BackUpMove> BackUp::step(const BackUpConfig& cfg, const Pose2& pos
     stop_position_ = pose.position();
   }
   const bool out_of_dead_end = shut && cfg.when_shut;
-  if (!(out_of_dead_end || something_approaches(cfg, builder))) return std::nullopt;
+  const int approaching = approaching_sector(cfg, builder);
+  if (!(out_of_dead_end || approaching >= 0)) return std::nullopt;
   move_ = {cfg.speed, 0.0};
+  if (approaching >= 0 && std::abs(builder.sector_angle(approaching)) >= cfg.escape_bearing &&
+      builder.sector_approach(approaching) >= cfg.escape_min_approach)
+    move_.speed = cfg.escape_speed;
   distance_ = clear_distance(cfg, pose, stamp, 0.0, builder);
   // Out of a dead end the way it came, where that is clear at least as far
   // as straight back. Away from something coming at it, straight: an arc
@@ -77,13 +81,15 @@ double BackUp::clear_distance(const BackUpConfig& cfg, const Pose2& pose, double
   return 0.0;
 }
 
-bool BackUp::something_approaches(const BackUpConfig& cfg, const StateBuilder& builder) const {
+int BackUp::approaching_sector(const BackUpConfig& cfg, const StateBuilder& builder) const {
   const auto r = builder.sector_range();
+  const auto closing = builder.sector_closing();
+  int fastest = -1;
   for (std::size_t k = 0; k < r.size(); ++k)
     if (std::abs(builder.sector_angle(static_cast<int>(k))) <= 0.5 * M_PI && r[k] <= cfg.approach_within &&
-        range_at_stop_[k] - r[k] >= cfg.approach)
-      return true;
-  return false;
+        range_at_stop_[k] - r[k] >= cfg.approach && (fastest < 0 || closing[k] > closing[static_cast<std::size_t>(fastest)]))
+      fastest = static_cast<int>(k);
+  return fastest;
 }
 
 Box BackUp::sweep_bounds(double curvature, double limit) const {

@@ -578,6 +578,18 @@ TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
   for (std::size_t i = first; i < came.decisions.size(); ++i)
     EXPECT_EQ(came.decisions[i].reason, DecisionReason::backing_up) << "once started, it backs up its distance: " << i;
   EXPECT_FALSE(run(cfg, false, cart, 1.5).backed()) << "it never was behind where it stands";
+  // A person walking at 1 m/s into the front flank (about 60 degrees off the
+  // heading, on a line that meets the front corner) is backed away from at
+  // escape_speed; the same person coming head-on, and the cart, at `speed`.
+  const auto first_back_up = [](const Run& r) {
+    for (const Decision& d : r.decisions)
+      if (d.reason == DecisionReason::backing_up) return d.speed;
+    return 0.0;
+  };
+  const auto flank = [](int i) { return std::vector<Circle>{{{2.55, 1.25 - 0.1 * i}, 0.3}}; };
+  const auto head_on = [](int i) { return std::vector<Circle>{{{3.6 - 0.1 * i, 0.0}, 0.3}}; };
+  EXPECT_DOUBLE_EQ(first_back_up(run(cfg, true, flank, 1.0)), -cfg.back_up.escape_speed);
+  EXPECT_DOUBLE_EQ(first_back_up(run(cfg, true, head_on, 1.0)), -cfg.back_up.speed);
   // A post it passed, beside its trail and inside even the shortest back-up's
   // swept box, out of the laser's sight now.
   EXPECT_FALSE(run(cfg, true, cart, 1.5, {Circle{{1.6, 0.235}, 0.01}}).backed());

@@ -12,7 +12,8 @@
 //   - when, while the AGV stands, the nearest return in a sector ahead has
 //     come `approach` nearer than when it stopped and lies within
 //     `approach_within` (something drives or walks at it; standing still
-//     only waits to be hit), and
+//     only waits to be hit), faster (escape_speed) when that is a person
+//     walking into the front flank, and
 //   - with `when_shut` (on by default), when recovery (agv/recovery.hpp)
 //     found no tentacle clear after the AGV stood for recovery.stuck_after:
 //     two AGVs nose to nose in the one gap beside an obstacle otherwise
@@ -39,6 +40,14 @@ struct BackUpConfig {
   double min_distance = 0.1;     // [m]: no back-up shorter than this
   double distance_step = 0.1;    // [m] shorter each try between distance and min_distance
   double speed = 0.2;            // [m/s] of reversing
+  // Away from a person walking into the front flank: a return at least
+  // escape_bearing off the heading that itself approaches
+  // (StateBuilder::sector_approach) at escape_min_approach or faster, more
+  // than an AGV drives. At `speed` a person at about 1 m/s still reaches the
+  // front corner (README: crossing's contacts while backing).
+  double escape_speed = 0.4;         // [m/s]
+  double escape_bearing = 0.785;     // [rad] (45 deg)
+  double escape_min_approach = 0.6;  // [m/s]
   double body_rear = 0.3;        // [m] from o to the rear face (L_r / 2)
   double margin = 0.1;           // [m] beyond the swept box's end
   double approach = 0.1;         // [m] nearer than when it stopped: something comes at the AGV
@@ -67,7 +76,10 @@ class BackUp {
                                  const StateBuilder& builder);
 
  private:
-  bool something_approaches(const BackUpConfig& cfg, const StateBuilder& builder) const;
+  // Of the sectors ahead whose nearest return has come `approach` nearer
+  // since the AGV stopped and lies within approach_within, the one closing
+  // in fastest; -1 when there is none.
+  int approaching_sector(const BackUpConfig& cfg, const StateBuilder& builder) const;
   // How far o can go back along the arc of `curvature`, up to `limit`: to
   // the first strip after which the footprint takes in a return (in this
   // scan or remembered) or its centre line leaves the trail.
