@@ -24,12 +24,26 @@ Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double 
   return fastest;
 }
 
+namespace {
+
+// How far the body reaches from the arc of `curvature` as it drives along
+// it: the front's outer corner on an arc, the half width when straight.
+double sweep_half_width(const ShieldConfig& cfg, double curvature) {
+  const double r = 1.0 / std::abs(curvature);  // +inf when straight: the sweep is the body's half width
+  return std::isfinite(r) ? std::hypot(r + 0.5 * cfg.body_width, cfg.body_front) - r : 0.5 * cfg.body_width;
+}
+
+}  // namespace
+
+double creep_free_length(const ShieldConfig& cfg, const StateBuilder& builder, double curvature) {
+  const double half = sweep_half_width(cfg, curvature) + cfg.creep_margin;
+  return builder.free_length_for(curvature, Band{2.0 * half, builder.spec().zones.collision.length});
+}
+
 double swept_free_length(const ShieldConfig& cfg, const StateBuilder& builder, double curvature) {
   const double free = builder.free_lengths_for(curvature).collision;
   const Band& ds = builder.spec().zones.collision;
-  const double r = 1.0 / std::abs(curvature);  // +inf when straight: the sweep is the body's half width
-  const double sweep = std::isfinite(r) ? std::hypot(r + 0.5 * cfg.body_width, cfg.body_front) - r : 0.5 * cfg.body_width;
-  const double half = sweep + cfg.sweep_margin;
+  const double half = sweep_half_width(cfg, curvature) + cfg.sweep_margin;
   if (half <= 0.5 * ds.width || !(free > 0.0)) return free;
   return std::min(free, builder.free_length_for(curvature, Band{2.0 * half, ds.length}));
 }
@@ -77,6 +91,12 @@ ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, 
     if (take < 0 && free >= needed) take = k;
   }
   if (take < 0 && slow >= 0) take = slow, r.speed = slow_speed;
+  if (take < 0 && cfg.creep) {  // the body's own room, a few cm to spare, at a crawl
+    const double needed_creeping = cfg.braking_distance(cfg.creep_speed);
+    for (int i = 0; i < fam.n && take < 0; ++i)
+      if (creep_free_length(cfg, builder, fam.curvature(order[i])) >= needed_creeping)
+        take = order[i], r.speed = std::min(action.speed, cfg.creep_speed);
+  }
   if (take >= 0) {
     r.k = take;
     r.curvature = fam.curvature(take);

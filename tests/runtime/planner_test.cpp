@@ -117,7 +117,8 @@ TEST(Planner, ShieldSwervesToTheNearestClearTentacle) {
 // the chosen one in curvature (the lower k on a tie) whose D_s is clear along
 // its whole length, else the nearest clear for the braking distance, else the
 // nearest (the chosen one too) clear for the braking distance of a speed no
-// lower than slow_min_speed, at the highest such speed; else stop.
+// lower than slow_min_speed, at the highest such speed; else the nearest on
+// which the body's own sweep, creep_margin to spare, has room to creep; else stop.
 ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b, const Action& a) {
   ShieldResult r{false, false, a.k, a.curvature, a.speed, {}};
   const double length = b.spec().zones.collision.length, needed = std::min(cfg.braking_distance(a.speed), length);
@@ -156,6 +157,18 @@ ShieldResult shield_by_definition(const ShieldConfig& cfg, const StateBuilder& b
     r.k = best, r.curvature = a.family.curvature(best), r.speed = best_speed;
     return r;
   }
+  // Creeping: the band of the body's sweep with creep_margin each side,
+  // clear for the braking distance at creep_speed.
+  for (int k = 0; k < a.family.n && cfg.creep; ++k) {
+    const double c = a.family.curvature(k), gap = std::abs(c - a.curvature);
+    const double r_arc = 1.0 / std::abs(c);
+    const double half = (c == 0.0 ? 0.5 * cfg.body_width : std::hypot(r_arc + 0.5 * cfg.body_width, cfg.body_front) - r_arc) + cfg.creep_margin;
+    if (b.free_length_for(c, Band{2.0 * half, length}) >= cfg.braking_distance(cfg.creep_speed) && gap < best_gap) best = k, best_gap = gap;
+  }
+  if (best >= 0) {
+    r.k = best, r.curvature = a.family.curvature(best), r.speed = std::min(a.speed, cfg.creep_speed);
+    return r;
+  }
   r.speed = 0.0;
   return r;
 }
@@ -169,7 +182,7 @@ TEST(Planner, TheShieldTakesWhatItsDefinitionTakes) {
   std::vector<float> state(cfg.spec.size());
   std::mt19937 gen(21);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int swerved = 0, stopped = 0, short_swerves = 0, slowed = 0;
+  int swerved = 0, stopped = 0, short_swerves = 0, slowed = 0, crept = 0;
   for (int q = 0; q < 600; ++q) {
     const Pose2 pose{2, 0.6 * (u(gen) - 0.5), 0.6 * (u(gen) - 0.5)};
     std::vector<Circle> circles;
@@ -177,6 +190,11 @@ TEST(Planner, TheShieldTakesWhatItsDefinitionTakes) {
     if (q % 3 == 0) {  // a row of posts across the aisle beyond the braking distance: nothing is clear all along D_s
       const double x = 2.9 + 0.5 * u(gen);
       for (double y = -1.2; y <= 1.2; y += 0.25) circles.push_back({{x, y}, 0.1});
+    }
+    if (q % 5 == 1) {  // two posts just ahead of the front face, about as far apart as the body is wide: creep or stop
+      const BodyFrame body(pose);
+      const double x = 0.31 + 0.06 * u(gen), left = 0.215 + 0.045 * u(gen), right = 0.215 + 0.045 * u(gen);
+      circles = {{body.world({x, left + 0.01}), 0.01}, {body.world({x, -right - 0.01}), 0.01}};
     }
     ASSERT_TRUE(builder.build({scan_of(cfg, pose, circles), pose, 0.5, &path}, state).ok());
     const TentacleFamily fam{cfg.action.r_min_lo + u(gen) * (cfg.action.r_min_hi - cfg.action.r_min_lo),
@@ -189,12 +207,14 @@ TEST(Planner, TheShieldTakesWhatItsDefinitionTakes) {
     ASSERT_EQ(got.speed, want.speed) << q;
     ASSERT_EQ(got.curvature, want.curvature) << q;
     swerved += got.intervened && got.speed > 0.0, stopped += got.speed == 0.0, slowed += got.speed > 0.0 && got.speed < a.speed;
+    crept += got.speed == cfg.shield.creep_speed && cfg.shield.speed_for(builder.free_lengths_for(got.curvature).collision) < cfg.shield.slow_min_speed;
     short_swerves += got.intervened && got.speed > 0.0 && builder.free_lengths_for(got.curvature).collision < cfg.spec.zones.collision.length;
   }
 
   EXPECT_GT(swerved, 40) << "the scenes make the shield swerve";
   EXPECT_GT(short_swerves, 20) << "also where only the braking distance is clear";
   EXPECT_GT(slowed, 20) << "slow down";
+  EXPECT_GT(crept, 10) << "creep where only the body's own room is clear";
   EXPECT_GT(stopped, 20) << "and stop";
 }
 
@@ -255,8 +275,37 @@ TEST(Planner, ShieldSlowsDownWhereOnlyASlowerSpeedStopsInTime) {
       << "it stops in time at the speed it took";
   EXPECT_NEAR(cfg.shield.braking_distance(cfg.shield.speed_for(0.6)), 0.6, 1e-12) << "speed_for inverts braking_distance";
   cfg.shield.slow_down = false;
+  cfg.shield.creep = false;
   auto strict = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
   EXPECT_EQ(strict->decide(scan, pose, path, 0.5, -1).reason, DecisionReason::shield_stop);
+}
+
+// Between two posts closer together than D_s is wide (0.5 m) but wider
+// apart than the body (0.4 m) with creep_margin to spare each side, just
+// ahead: neither full speed nor slow_min_speed stops in time on D_s, so the
+// shield creeps on at creep_speed; with less room than the margin, or with
+// creep off, it stops.
+TEST(Planner, TheShieldCreepsThroughAGapTheBodyFits) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  const Pose2 pose{2, 0, 0};
+  const auto decide_between = [&](const PlannerConfig& c, double y) {  // posts of radius 0.01 at x = 2.31 (the front face 2.3), y = +-y
+    auto planner = Planner::create(compile(constant_actor(c, straight_ahead(c))), c);
+    return planner->decide(scan_of(c, pose, {{{2.31, y}, 0.01}, {{2.31, -y}, 0.01}}), pose, path, 0.5, -1);
+  };
+  const double room = 0.5 * cfg.shield.body_width + cfg.shield.creep_margin;  // 0.22 m from the centre line
+  const Decision fits = decide_between(cfg, room + 0.01 + 0.015);
+  EXPECT_EQ(fits.reason, DecisionReason::driving);
+  EXPECT_TRUE(fits.shield_intervened);
+  EXPECT_DOUBLE_EQ(fits.speed, cfg.shield.creep_speed);
+  EXPECT_LT(fits.tentacle, cfg.action.n_choices.front()) << "a tentacle of the family";
+  const Decision wide = decide_between(cfg, 0.5 * cfg.spec.zones.collision.width + 0.01 + 0.01);
+  EXPECT_FALSE(wide.shield_intervened) << "D_s itself clear: nothing for the shield to do";
+  EXPECT_DOUBLE_EQ(wide.speed, 0.5);
+  EXPECT_EQ(decide_between(cfg, room + 0.01 - 0.015).reason, DecisionReason::shield_stop) << "the body's margin is not there";
+  PlannerConfig off = cfg;
+  off.shield.creep = false;
+  EXPECT_EQ(decide_between(off, room + 0.01 + 0.015).reason, DecisionReason::shield_stop);
 }
 
 TEST(Planner, NanScanIsUnknownAndStopsNeverPropagates) {

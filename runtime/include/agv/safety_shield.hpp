@@ -5,7 +5,8 @@
 // take the nearest tentacle by curvature whose D_s is fully clear, else the
 // nearest that is clear for the braking distance, else the nearest (the
 // chosen one too) on which a lower speed stops in time, at that speed (no
-// slower than slow_min_speed), else stop. Slowing lets the AGV through gaps
+// slower than slow_min_speed), else the nearest on which the body itself,
+// with a narrow margin, has room to creep, else stop. Slowing lets the AGV through gaps
 // that leave less room than braking from cruise speed needs: beside a pallet
 // in a narrow aisle it used to stop short for good.
 //
@@ -53,6 +54,16 @@ struct ShieldConfig {
   // is clear for it at a lower speed, no slower than slow_min_speed; else stop.
   bool slow_down = true;
   double slow_min_speed = 0.1;  // [m/s]
+  // Where not even slow_min_speed stops in time on D_s, creep at
+  // creep_speed on the nearest tentacle (the chosen one first) along which
+  // the band the body's own sweep needs, creep_margin beyond it each side, is
+  // clear for the braking distance at that speed: D_s is 0.05 m wider than
+  // the body on each side, so a gap of 0.50-0.60 m (narrow-passage) leaves
+  // it blocked unless the AGV is centred in it to a few cm (after the
+  // speed-dependent protective fields of industrial safety scanners).
+  bool creep = true;
+  double creep_speed = 0.1;    // [m/s]
+  double creep_margin = 0.02;  // [m] (the simulator's range noise: 0.01 m)
 
   // Free D_s length needed to stop in time from speed v.
   double braking_distance(double v) const {
@@ -98,6 +109,9 @@ inline bool something_closes_in(const ShieldConfig& cfg, const StateBuilder& bui
 // body, outside D_s's 0.25 m, so on the tightest tentacles a clear D_s alone
 // let the corner touch what stood just beside it (README).
 double swept_free_length(const ShieldConfig& cfg, const StateBuilder& builder, double curvature);
+// The free length along the tentacle of `curvature` of the band the body's
+// sweep needs, cfg.creep_margin beyond it each side (ShieldConfig::creep).
+double creep_free_length(const ShieldConfig& cfg, const StateBuilder& builder, double curvature);
 
 // `builder` holds the last scan and nearby edges (StateBuilder::build ran).
 ShieldResult apply_shield(const ShieldConfig& cfg, const StateBuilder& builder, const Action& action);
