@@ -2,6 +2,7 @@
 # OpenCV, YAML or DDS here.
 add_library(agv_runtime
   src/status.cpp
+  src/config_check.cpp
   src/cpu_isa.cpp
   src/geometry.cpp
   src/tentacles.cpp

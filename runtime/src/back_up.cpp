@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "agv/config_check.hpp"
 #include "agv/geometry.hpp"
 #include "agv/kinematics.hpp"
 
@@ -16,6 +17,22 @@ constexpr double kStrip = 0.05;   // [m] of the rear face's sweep tested at a ti
 double depth_in(const Box& b, Vec2 p) { return std::min({p.x - b.x_min, b.x_max - p.x, p.y - b.y_min, b.y_max - p.y}); }
 
 }  // namespace
+
+Status BackUpConfig::validate() const {
+  AGV_RETURN_IF_ERROR(check_in_range({{"back_up.distance", distance, 0.01, 5.0},
+                                      {"back_up.min_distance", min_distance, 0.01, distance},
+                                      {"back_up.distance_step", distance_step, 0.01, 5.0},
+                                      {"back_up.speed", speed, 0.01, 2.0},
+                                      {"back_up.escape_speed", escape_speed, 0.01, 2.0},
+                                      {"back_up.escape_bearing", escape_bearing, 0.0, M_PI},
+                                      {"back_up.escape_min_approach", escape_min_approach, 0.0, 10.0},
+                                      {"back_up.body_rear", body_rear, 0.01, 10.0},
+                                      {"back_up.margin", margin, 0.0, 2.0},
+                                      {"back_up.approach", approach, 0.001, 5.0},
+                                      {"back_up.approach_within", approach_within, 0.0, 20.0},
+                                      {"back_up.max_curvature", max_curvature, 0.0, 100.0}}));
+  return memory.validate();
+}
 
 BackUp::BackUp(const BackUpConfig& cfg, const StateSpec& spec, double body_front)
     : memory_(cfg.memory, spec.laser.beams),

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "agv/config_check.hpp"
 #include "agv/model_contract.hpp"
 #include "agv/model_self_test.hpp"
 
@@ -51,6 +52,11 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
   if (!model) return Status{StatusCode::invalid_argument, "planner: no model"};
   AGV_RETURN_IF_ERROR(cfg.spec.validate());
   AGV_RETURN_IF_ERROR(cfg.action.validate());
+  AGV_RETURN_IF_ERROR(cfg.shield.validate());
+  AGV_RETURN_IF_ERROR(cfg.recovery.validate());
+  AGV_RETURN_IF_ERROR(cfg.back_up.validate());
+  AGV_RETURN_IF_ERROR(check_in_range({{"arrival_tolerance", cfg.arrival_tolerance, 0.0, 1000.0},
+                                      {"max_off_path", cfg.max_off_path, 0.01, 1000.0}}));
   PlannerConfig chosen = cfg;
   const auto declared = model->metadata().find(metadata_keys::state_spec_hash);
   if (declared != model->metadata().end())

@@ -3,7 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "agv/config_check.hpp"
+
 namespace agv {
+
+Status RearMemoryConfig::validate() const {
+  AGV_RETURN_IF_ERROR(check_in_range({{"back_up.memory.keep_for", keep_for, 0.0, 600.0},
+                                      {"back_up.memory.period", period, 0.01, 60.0},
+                                      {"back_up.memory.reach", reach, 0.0, 50.0},
+                                      {"back_up.memory.trail_step", trail_step, 0.001, 10.0},
+                                      {"back_up.memory.trail_poses", static_cast<double>(trail_poses), 1.0, 65536.0}}));
+  return check_in_range("back_up.memory.keep_for / period (remembered scans)", keep_for / period, 0.0, 4096.0);
+}
 
 RearMemory::RearMemory(const RearMemoryConfig& cfg, int beams)
     : cfg_(cfg),

@@ -3,7 +3,17 @@
 #include <cmath>
 #include <limits>
 
+#include "agv/config_check.hpp"
+
 namespace agv {
+
+Status RecoveryConfig::validate() const {
+  return check_in_range({{"recovery.stuck_after", stuck_after, 0.0, 3600.0},
+                         {"recovery.drive_time", drive_time, 0.0, 3600.0},
+                         {"recovery.speed", speed, 0.01, 2.0},
+                         {"recovery.progress_radius", progress_radius, 0.0, 10.0}});
+}
+
 namespace {
 
 // End of the arc of `curvature` and `length` from o along x (body frame).

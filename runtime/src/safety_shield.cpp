@@ -5,7 +5,28 @@
 #include <cmath>
 #include <limits>
 
+#include "agv/config_check.hpp"
+
 namespace agv {
+
+Status ShieldConfig::validate() const {
+  return check_in_range({{"shield.max_deceleration", max_deceleration, 0.01, 20.0},
+                         {"shield.latency", latency, 0.0, 2.0},
+                         {"shield.body_front", body_front, 0.01, 10.0},
+                         {"shield.body_width", body_width, 0.01, 10.0},
+                         {"shield.sweep_margin", sweep_margin, 0.0, 1.0},
+                         {"shield.margin", margin, 0.0, 2.0},
+                         {"shield.time_to_contact", time_to_contact, 0.0, 30.0},
+                         {"shield.min_closing_speed", min_closing_speed, 0.0, 10.0},
+                         {"shield.ttc_half_angle", ttc_half_angle, 0.0, M_PI},
+                         {"shield.side_half_angle", side_half_angle, ttc_half_angle, M_PI},
+                         {"shield.side_min_closing", side_min_closing, 0.0, 10.0},
+                         {"shield.closing_hold", closing_hold, 0.0, 30.0},
+                         {"shield.hold_min_closing", hold_min_closing, 0.0, 10.0},
+                         {"shield.slow_min_speed", slow_min_speed, 0.01, 10.0},
+                         {"shield.creep_speed", creep_speed, 0.01, 1.0},
+                         {"shield.creep_margin", creep_margin, 0.0, 0.5}});
+}
 
 Closing closing_in(const ShieldConfig& cfg, const StateBuilder& builder, double speed) {
   const auto closing = builder.sector_closing();

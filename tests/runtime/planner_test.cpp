@@ -537,6 +537,29 @@ TEST(Planner, DecisionsSayWhyTheyDriveOrStop) {
   EXPECT_STREQ(to_string(DecisionReason::arrived), "arrived");
 }
 
+// A tuning value out of its bounds (a typo, a unit slip) is refused by
+// create, by name: a back-up speed of 0 would back up for ever, a memory
+// period of 0 would allocate without bound. The defaults pass.
+TEST(Planner, RefusesTuningValuesOutOfBoundsByName) {
+  const auto refusal = [](const std::function<void(PlannerConfig&)>& change) {
+    PlannerConfig cfg;
+    change(cfg);
+    auto planner = Planner::create(compile(constant_actor(cfg, straight_ahead(cfg))), cfg);
+    return planner.ok() ? std::string("accepted") : planner.status().message();
+  };
+  EXPECT_EQ(refusal([](PlannerConfig&) {}), "accepted");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.back_up.escape_speed = 0.0; }), "back_up.escape_speed 0 is outside [0.01, 2]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.back_up.speed = std::nan(""); }), "back_up.speed nan is outside [0.01, 2]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.back_up.min_distance = 0.8; }), "back_up.min_distance 0.8 is outside [0.01, 0.5]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.back_up.memory.period = 0.0; }), "back_up.memory.period 0 is outside [0.01, 60]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.back_up.memory.keep_for = 600.0, c.back_up.memory.period = 0.1; }),
+            "back_up.memory.keep_for / period (remembered scans) 6000 is outside [0, 4096]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.shield.creep_speed = -0.1; }), "shield.creep_speed -0.1 is outside [0.01, 1]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.shield.side_half_angle = 0.5; }), "shield.side_half_angle 0.5 is outside [0.7, 3.14159265]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.recovery.speed = 5.0; }), "recovery.speed 5 is outside [0.01, 2]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.max_off_path = 0.0; }), "max_off_path 0 is outside [0.01, 1000]");
+}
+
 // A policy that stands for good with its way clear is overruled after
 // recovery.stuck_after seconds, on a clear tentacle, for drive_time; never
 // with nothing clear, never towards something closing in, never when off.

@@ -30,6 +30,7 @@
 
 #include "agv/rear_memory.hpp"
 #include "agv/state_builder.hpp"
+#include "agv/status.hpp"
 
 namespace agv {
 
@@ -55,6 +56,8 @@ struct BackUpConfig {
   bool along_trail = true;       // out of a dead end, also along the arc the trail gives
   double max_curvature = 2.0;    // [1/m] of that arc (R_min's 0.5 m: the tightest the AGV came in on)
   RearMemoryConfig memory;
+
+  Status validate() const;  // every value within its bounds, the memory's too, named if not
 };
 
 // A back-up: reversing at `speed` (> 0) along the arc of `curvature` (the

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "agv/geometry.hpp"
+#include "agv/status.hpp"
 #include "agv/vec2.hpp"
 
 namespace agv {
@@ -28,6 +29,10 @@ struct RearMemoryConfig {
   double reach = 2.5;        // [m] returns farther than this from o are not remembered
   double trail_step = 0.05;  // [m] the trail keeps a pose each time the AGV has moved this far
   int trail_poses = 256;
+
+  // Every value within its bounds, named if not; at most 4096 remembered
+  // scans (keep_for / period), which the memory allocates up front.
+  Status validate() const;
 };
 
 class RearMemory {

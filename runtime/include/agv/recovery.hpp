@@ -22,6 +22,7 @@
 
 #include "agv/safety_shield.hpp"
 #include "agv/state_builder.hpp"
+#include "agv/status.hpp"
 #include "agv/tentacles.hpp"
 
 namespace agv {
@@ -33,6 +34,8 @@ struct RecoveryConfig {
   double speed = 0.3;        // [m/s]
   bool check_progress = true;     // off where poses do not follow the commands (a replayed log)
   double progress_radius = 0.05;  // [m]: driving that moves less in stuck_after is standing
+
+  Status validate() const;  // every value within its bounds, named if not
 };
 
 struct RecoveryMove {

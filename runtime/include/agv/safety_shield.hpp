@@ -25,6 +25,7 @@
 
 #include "agv/action.hpp"
 #include "agv/state_builder.hpp"
+#include "agv/status.hpp"
 
 namespace agv {
 
@@ -64,6 +65,9 @@ struct ShieldConfig {
   bool creep = true;
   double creep_speed = 0.1;    // [m/s]
   double creep_margin = 0.02;  // [m] (the simulator's range noise: 0.01 m)
+
+  // Every value within its bounds (agv/config_check.hpp), named if not.
+  Status validate() const;
 
   // Free D_s length needed to stop in time from speed v.
   double braking_distance(double v) const {
