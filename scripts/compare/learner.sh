@@ -1,13 +1,20 @@
 #!/usr/bin/env bash
 # Learner updates per second, agv-tentacle (Eigen) and PyTorch side by side in
 # one run, same network sizes, both on one thread: prints both and the ratio.
+# PRODUCTS=bf16 times ours with the products in bfloat16 (learner.products;
+# CPUs with AVX512_BF16 only), PyTorch in fp32 as always.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash scripts/setup-compare
 hidden="${1:-128}"; batch="${2:-256}"
+case "${PRODUCTS:-fp32}" in
+  fp32) filter='learner/ddpg/' ;;
+  bf16) filter='learner/ddpg-bf16/' ;;
+  *) echo "PRODUCTS must be fp32 or bf16" >&2; exit 2 ;;
+esac
 ours=$(build/bin/agv bench learner --hidden "$hidden" --batch "$batch" --json --min-time 5 \
-         --benchmark-args=--benchmark_filter=ddpg | /usr/bin/python3 -c \
-         "import json,sys; print(json.load(sys.stdin)['benchmarks'][0]['updates_per_s'])")
+         --benchmark-args=--benchmark_filter="$filter" | /usr/bin/python3 -c \
+         "import json,sys; b=json.load(sys.stdin)['benchmarks']; print(b[0]['updates_per_s'] if b else sys.exit('no such benchmark on this CPU'))")
 theirs=$(OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 /usr/bin/python3 scripts/compare/torch_ddpg_update.py --hidden "$hidden" --batch "$batch" | \
          /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['updates_per_s'])")
 /usr/bin/python3 - "$ours" "$theirs" "$hidden" "$batch" <<'PY'

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "learn/ddpg.hpp"
+#include "learn/gemm_avx512.hpp"
 
 namespace agv::learn {
 namespace {
@@ -128,14 +129,16 @@ TEST(Mlp, SoftUpdateInterpolates) {
   EXPECT_TRUE(c.layers()[1].b.isApprox(b.layers()[1].b));
 }
 
-TEST(Ddpg, CriticLearnsAConstantReward) {
-  // With gamma = 0 the critic must converge to the reward itself.
+// With gamma = 0 the critic must converge to the reward itself: the critic
+// loss of the first and the last of 400 updates.
+std::pair<float, float> critic_loss_learning_a_constant(Products products) {
   LearnerConfig cfg;
   cfg.gamma = 0.0f;
   cfg.critic_lr = 1e-3f;
   cfg.actor_hidden = {16};
   cfg.critic_hidden = {16};
   cfg.batch_size = 32;
+  cfg.products = products;
   sim::Rng rng(6);
   DdpgLearner learner(3, 2, cfg, rng);
   Batch b;
@@ -150,8 +153,35 @@ TEST(Ddpg, CriticLearnsAConstantReward) {
     if (i == 0) first = s.critic_loss;
     last = s.critic_loss;
   }
+  return {first, last};
+}
+
+TEST(Ddpg, CriticLearnsAConstantReward) {
+  const auto [first, last] = critic_loss_learning_a_constant(Products::fp32);
   EXPECT_GT(first, 1.0f);
   EXPECT_LT(last, 0.05f * first);
+}
+
+TEST(Ddpg, CriticLearnsAConstantRewardWithBf16Products) {
+  if (!gemm_avx512_bf16_available()) GTEST_SKIP() << "this CPU has no AVX512_BF16: products: bf16 runs in fp32 here";
+  const auto [first, last] = critic_loss_learning_a_constant(Products::bf16);
+  EXPECT_GT(first, 1.0f);
+  EXPECT_LT(last, 0.05f * first);
+}
+
+// The same weights give nearly the same outputs with bf16 products, but not
+// the same: the setting reaches the products (operands of 8-bit mantissa).
+TEST(Mlp, Bf16ProductsStayNearTheFp32Pass) {
+  if (!gemm_avx512_bf16_available()) GTEST_SKIP() << "this CPU has no AVX512_BF16: products: bf16 runs in fp32 here";
+  sim::Rng rng(2);
+  Mlp fp32({52, 128, 128, 4}, Activation::relu, Activation::none, rng);
+  Mlp bf16 = fp32;
+  bf16.set_products(Products::bf16);
+  const Matrix x = Matrix::Random(52, 64);
+  const Matrix y32 = fp32.forward(x), y16 = bf16.forward(x);
+  const float scale = y32.cwiseAbs().maxCoeff(), off = (y16 - y32).cwiseAbs().maxCoeff();
+  EXPECT_GT(off, 0.0f);
+  EXPECT_LT(off, 0.02f * scale);
 }
 
 }  // namespace

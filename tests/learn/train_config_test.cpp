@@ -125,6 +125,18 @@ TEST(TrainConfig, TheLateralCostIsARewardKeyAndBelongsToTheConfig) {
   expect_refused("reward:\n  lateral: 0.5\n", "unknown key");
 }
 
+TEST(TrainConfig, TheProductsPrecisionIsALearnerKeyAndBelongsToTheConfig) {
+  auto plain = parse_train_config("seed: 3\n", "p.yaml");
+  auto fp32 = parse_train_config("seed: 3\nlearner:\n  products: fp32\n", "f.yaml");
+  auto bf16 = parse_train_config("seed: 3\nlearner:\n  products: bf16\n", "b.yaml");
+  ASSERT_TRUE(plain.ok() && fp32.ok() && bf16.ok()) << bf16.status().to_string();
+  EXPECT_EQ(plain->learner.products, Products::fp32);
+  EXPECT_EQ(bf16->learner.products, Products::bf16);
+  EXPECT_EQ(plain->describe(), fp32->describe());  // a checkpoint of a run before the key resumes
+  EXPECT_NE(plain->describe(), bf16->describe());
+  expect_refused("learner:\n  products: fp16\n", "learner.products");
+}
+
 TEST(TrainConfig, TrainingThroughTheShieldBelongsToTheConfig) {
   auto plain = parse_train_config("seed: 3\n", "p.yaml");
   auto shielded = parse_train_config("seed: 3\nenv:\n  shield: true\n", "s.yaml");

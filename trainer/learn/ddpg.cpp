@@ -26,6 +26,7 @@ DdpgLearner::DdpgLearner(int state_size, int action_size, const LearnerConfig& c
   actor_ = Mlp(sizes(S_, cfg.actor_hidden, A_), Activation::relu, Activation::tanh, rng);
   critic1_ = Mlp(sizes(S_ + A_, cfg.critic_hidden, 1), Activation::relu, Activation::none, rng);
   critic2_ = Mlp(sizes(S_ + A_, cfg.critic_hidden, 1), Activation::relu, Activation::none, rng);
+  for (Mlp* net : {&actor_, &critic1_, &critic2_}) net->set_products(cfg.products);
   actor_target_ = actor_;
   critic1_target_ = critic1_;
   critic2_target_ = critic2_;

@@ -27,6 +27,7 @@ struct LearnerConfig {
   int policy_delay = 2;            // TD3
   float target_noise = 0.2f;       // TD3 target policy smoothing sigma
   float target_noise_clip = 0.5f;  // TD3
+  Products products = Products::fp32;  // of the batched products (mlp.hpp)
 };
 
 struct UpdateStats {

@@ -5,7 +5,8 @@
 // pin to Haswell's AVX2 kernels for CPUs it does not know), so on such a host
 // it leaves half of each FMA unit idle; this kernel uses the full 512-bit
 // width wherever the CPU has it, whatever the environment says. mlp.cpp takes
-// it when gemm_avx512_available() and OpenBLAS otherwise.
+// it when gemm_avx512_available() and OpenBLAS otherwise; with the learner's
+// `products: bf16` it takes gemm_avx512_bf16 where the CPU has AVX512_BF16.
 namespace agv::learn {
 
 // Whether this CPU (and its operating system) runs AVX-512F code.
@@ -17,5 +18,15 @@ bool gemm_avx512_available();
 // buffers are kept per thread and grow to the largest product seen, so a
 // learner's steady state allocates nothing.
 void gemm_avx512(bool ta, bool tb, int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c, int ldc);
+
+// Whether this CPU also has AVX512_BF16 (VDPBF16PS), with BW and VL.
+bool gemm_avx512_bf16_available();
+
+// The same product with op(A) and op(B) rounded to bfloat16 (8 bits of
+// mantissa, to nearest even) and every sum kept in single precision: twice
+// the products per instruction. The operands are what rounding touches, not
+// the weights the caller keeps (mixed precision: fp32 master weights). Only
+// call it when gemm_avx512_bf16_available().
+void gemm_avx512_bf16(bool ta, bool tb, int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c, int ldc);
 
 }  // namespace agv::learn

@@ -21,8 +21,9 @@ namespace {
 // (DDPG, 2x128, batch 256, one core, an AVX2 Zen 3): 555 -> 640 updates/s.
 //
 // On a CPU with AVX-512 the products go to gemm_avx512 instead (whatever
-// kernels OpenBLAS chose for the process): measured in the section of the
-// README on the learner.
+// kernels OpenBLAS chose for the process), or with Products::bf16 to
+// gemm_avx512_bf16 where the CPU has AVX512_BF16: measured in the README's
+// "Measured figures".
 //
 // Set up once: one thread, and freed memory kept in the process. A batch's
 // matrices (hundreds of KB each) are freed and allocated again every update;
@@ -30,7 +31,7 @@ namespace {
 // again, zeroed, on the next use: measured, over 40 % of an update's time
 // went to page faults, trimming and zeroing.
 template <typename MA, typename MB>
-void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c, bool accumulate = false) {
+void gemm(Products products, const MA& a, bool ta, const MB& b, bool tb, Matrix& c, bool accumulate = false) {
   static const bool set_up = [] {
     openblas_set_num_threads(1);
     mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: 32 MiB
@@ -54,7 +55,8 @@ void gemm(const MA& a, bool ta, const MB& b, bool tb, Matrix& c, bool accumulate
     c.setZero();
   }
   if (gemm_avx512_available()) {
-    gemm_avx512(ta, tb, m, n, k, a.data(), static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), c.data(), m);
+    const auto product = products == Products::bf16 && gemm_avx512_bf16_available() ? gemm_avx512_bf16 : gemm_avx512;
+    product(ta, tb, m, n, k, a.data(), static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), c.data(), m);
     return;
   }
   cblas_sgemm(CblasColMajor, ta ? CblasTrans : CblasNoTrans, tb ? CblasTrans : CblasNoTrans, m, n, k, 1.0f, a.data(),
@@ -74,10 +76,10 @@ void activation_grad(Activation a, const Matrix& y, Matrix& d) {
 }
 
 // Z = act(b 1^T + W X): the product accumulates onto the bias.
-void dense_forward(const Layer& L, const Matrix& x, Matrix& z) {
+void dense_forward(Products products, const Layer& L, const Matrix& x, Matrix& z) {
   z.resize(L.W.rows(), x.cols());
   z.colwise() = L.b;
-  gemm(L.W, false, x, false, z, true);
+  gemm(products, L.W, false, x, false, z, true);
   nn::activate(L.act, z);
 }
 
@@ -101,7 +103,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
   input_ = &x;
   const Matrix* in = &x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    dense_forward(layers_[i], *in, outputs_[i]);
+    dense_forward(products_, layers_[i], *in, outputs_[i]);
     in = &outputs_[i];
   }
   return outputs_.back();
@@ -110,7 +112,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
 void Mlp::predict(const Matrix& x, Matrix& y) const {
   Matrix h = x, z;
   for (const Layer& L : layers_) {
-    dense_forward(L, h, z);
+    dense_forward(products_, L, h, z);
     std::swap(h, z);
   }
   y = std::move(h);
@@ -126,15 +128,15 @@ void Mlp::backward(const Matrix& dy, MlpGrad* grad, Matrix* dx, int dx_from) {
     activation_grad(layers_[i].act, outputs_[i], d);
     const Matrix& input = i == 0 ? *input_ : outputs_[i - 1];
     if (grad) {
-      gemm(d, false, input, true, grad->dW[i]);
+      gemm(products_, d, false, input, true, grad->dW[i]);
       grad->db[i] = d.rowwise().sum();
     }
     if (i > 0) {
-      gemm(layers_[i].W, true, d, false, scratch_[i]);
+      gemm(products_, layers_[i].W, true, d, false, scratch_[i]);
       std::swap(d, scratch_[i]);
     } else if (dx) {
       const auto cols = layers_[0].W.cols() - dx_from;
-      gemm(layers_[0].W.rightCols(cols), true, d, false, *dx);
+      gemm(products_, layers_[0].W.rightCols(cols), true, d, false, *dx);
     }
   }
 }

@@ -1,6 +1,6 @@
 #pragma once
 // A multilayer perceptron on Eigen with batched forward and backward passes
-// (the GEMMs go to OpenBLAS, see mlp.cpp).
+// (the GEMMs go to the learner's AVX-512 kernels or OpenBLAS, see mlp.cpp).
 // Activations are stored column-per-sample (features x batch), so every layer
 // is one GEMM: Z = W X + b. Weight init: uniform(+-1/sqrt(fan_in)) for hidden
 // layers (PyTorch's nn.Linear default) and uniform(+-3e-3) for the output
@@ -22,6 +22,11 @@ struct Layer {
   Vector b;
   Activation act = Activation::relu;
 };
+
+// The precision of the batched products: fp32, or operands rounded to
+// bfloat16 with fp32 sums where the CPU has AVX512_BF16 (fp32 elsewhere).
+// Weights, gradients and Adam's moments stay fp32 either way.
+enum class Products { fp32, bf16 };
 
 struct MlpGrad {
   std::vector<Matrix> dW;
@@ -53,10 +58,13 @@ class Mlp {
   void soft_update(const Mlp& other, float tau);
   std::vector<nn::DenseLayer> to_dense() const;
   std::size_t parameter_count() const;
+  void set_products(Products p) { products_ = p; }
+  Products products() const { return products_; }
   bool finite() const;  // every weight and bias
 
  private:
   std::vector<Layer> layers_;
+  Products products_ = Products::fp32;
   const Matrix* input_ = nullptr;  // the last forward()'s input (the caller keeps it alive)
   std::vector<Matrix> outputs_;   // activated output of each layer
   std::vector<Matrix> scratch_;
