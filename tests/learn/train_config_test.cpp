@@ -134,6 +134,10 @@ TEST(TrainConfig, TheProductsPrecisionIsALearnerKeyAndBelongsToTheConfig) {
   EXPECT_EQ(bf16->learner.products, Products::bf16);
   EXPECT_EQ(plain->describe(), fp32->describe());  // a checkpoint of a run before the key resumes
   EXPECT_NE(plain->describe(), bf16->describe());
+  auto backward = parse_train_config("seed: 3\nlearner:\n  products: bf16-backward\n", "g.yaml");
+  ASSERT_TRUE(backward.ok());
+  EXPECT_EQ(backward->learner.products, Products::bf16_backward);
+  EXPECT_NE(backward->describe(), bf16->describe());
   expect_refused("learner:\n  products: fp16\n", "learner.products");
 }
 

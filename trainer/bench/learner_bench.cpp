@@ -1,7 +1,8 @@
 // Learner throughput: DDPG updates per second (critic, actor through the
 // critic, both target networks) on one thread, batch sampled from a full
 // replay buffer, for the default state and action sizes; with the products
-// in fp32 and, where the CPU has AVX512_BF16, in bfloat16 (`-bf16`).
+// in fp32 and, where the CPU has AVX512_BF16, in bfloat16 (`-bf16`, and
+// `-bf16-backward` for backward's products alone).
 #include <benchmark/benchmark.h>
 
 #include "agv/action.hpp"
@@ -48,11 +49,11 @@ void register_learner_benchmarks(int hidden, int batch) {
   shape += 'x';
   shape += std::to_string(batch);
   for (const bool td3 : {false, true})
-    for (const learn::Products products : {learn::Products::fp32, learn::Products::bf16}) {
-      const bool bf16 = products == learn::Products::bf16;
-      if (bf16 && !learn::gemm_avx512_bf16_available()) continue;  // it would time the fp32 kernels again
+    for (const learn::Products products : {learn::Products::fp32, learn::Products::bf16, learn::Products::bf16_backward}) {
+      const bool fp32 = products == learn::Products::fp32;
+      if (!fp32 && !learn::gemm_avx512_bf16_available()) continue;  // it would time the fp32 kernels again
       std::string name = td3 ? "learner/td3" : "learner/ddpg";
-      name += bf16 ? "-bf16/" : "/";
+      name += fp32 ? "/" : products == learn::Products::bf16 ? "-bf16/" : "-bf16-backward/";
       name += shape;
       benchmark::RegisterBenchmark(name.c_str(), BM_LearnerUpdate, hidden, batch, td3, products)->UseRealTime();
     }

@@ -56,7 +56,8 @@ learner:
   target_noise: 0.2      # TD3: target policy smoothing sigma
   target_noise_clip: 0.5 # TD3
   products: fp32         # the batched products: fp32 | bf16 (operands rounded to bfloat16, sums and weights fp32;
-                         # where the CPU has AVX512_BF16, fp32 elsewhere: README, "Measured figures")
+                         # where the CPU has AVX512_BF16, fp32 elsewhere) | bf16-backward (only backward's: the
+                         # outputs, so Q values and targets, stay fp32). README, "Training"
 
 noise:                   # exploration N of eq. (5): zero-mean Gaussian, removed at evaluation
   sigma_start: 0.4

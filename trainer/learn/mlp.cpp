@@ -31,7 +31,7 @@ namespace {
 // again, zeroed, on the next use: measured, over 40 % of an update's time
 // went to page faults, trimming and zeroing.
 template <typename MA, typename MB>
-void gemm(Products products, const MA& a, bool ta, const MB& b, bool tb, Matrix& c, bool accumulate = false) {
+void gemm(bool bf16, const MA& a, bool ta, const MB& b, bool tb, Matrix& c, bool accumulate = false) {
   static const bool set_up = [] {
     openblas_set_num_threads(1);
     mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: 32 MiB
@@ -55,7 +55,7 @@ void gemm(Products products, const MA& a, bool ta, const MB& b, bool tb, Matrix&
     c.setZero();
   }
   if (gemm_avx512_available()) {
-    const auto product = products == Products::bf16 && gemm_avx512_bf16_available() ? gemm_avx512_bf16 : gemm_avx512;
+    const auto product = bf16 && gemm_avx512_bf16_available() ? gemm_avx512_bf16 : gemm_avx512;
     product(ta, tb, m, n, k, a.data(), static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), c.data(), m);
     return;
   }
@@ -76,10 +76,10 @@ void activation_grad(Activation a, const Matrix& y, Matrix& d) {
 }
 
 // Z = act(b 1^T + W X): the product accumulates onto the bias.
-void dense_forward(Products products, const Layer& L, const Matrix& x, Matrix& z) {
+void dense_forward(bool bf16, const Layer& L, const Matrix& x, Matrix& z) {
   z.resize(L.W.rows(), x.cols());
   z.colwise() = L.b;
-  gemm(products, L.W, false, x, false, z, true);
+  gemm(bf16, L.W, false, x, false, z, true);
   nn::activate(L.act, z);
 }
 
@@ -103,7 +103,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
   input_ = &x;
   const Matrix* in = &x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    dense_forward(products_, layers_[i], *in, outputs_[i]);
+    dense_forward(products_ == Products::bf16, layers_[i], *in, outputs_[i]);
     in = &outputs_[i];
   }
   return outputs_.back();
@@ -112,7 +112,7 @@ const Matrix& Mlp::forward(const Matrix& x) {
 void Mlp::predict(const Matrix& x, Matrix& y) const {
   Matrix h = x, z;
   for (const Layer& L : layers_) {
-    dense_forward(products_, L, h, z);
+    dense_forward(products_ == Products::bf16, L, h, z);
     std::swap(h, z);
   }
   y = std::move(h);
@@ -124,19 +124,20 @@ void Mlp::backward(const Matrix& dy, MlpGrad* grad, Matrix* dx, int dx_from) {
     grad->db.resize(layers_.size());
   }
   Matrix d = dy;
+  const bool bf16 = products_ != Products::fp32;
   for (std::size_t i = layers_.size(); i-- > 0;) {
     activation_grad(layers_[i].act, outputs_[i], d);
     const Matrix& input = i == 0 ? *input_ : outputs_[i - 1];
     if (grad) {
-      gemm(products_, d, false, input, true, grad->dW[i]);
+      gemm(bf16, d, false, input, true, grad->dW[i]);
       grad->db[i] = d.rowwise().sum();
     }
     if (i > 0) {
-      gemm(products_, layers_[i].W, true, d, false, scratch_[i]);
+      gemm(bf16, layers_[i].W, true, d, false, scratch_[i]);
       std::swap(d, scratch_[i]);
     } else if (dx) {
       const auto cols = layers_[0].W.cols() - dx_from;
-      gemm(products_, layers_[0].W.rightCols(cols), true, d, false, *dx);
+      gemm(bf16, layers_[0].W.rightCols(cols), true, d, false, *dx);
     }
   }
 }

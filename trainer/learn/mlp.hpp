@@ -24,9 +24,11 @@ struct Layer {
 };
 
 // The precision of the batched products: fp32, or operands rounded to
-// bfloat16 with fp32 sums where the CPU has AVX512_BF16 (fp32 elsewhere).
-// Weights, gradients and Adam's moments stay fp32 either way.
-enum class Products { fp32, bf16 };
+// bfloat16 with fp32 sums where the CPU has AVX512_BF16 (fp32 elsewhere):
+// in every product (bf16) or only in backward()'s (bf16_backward: the
+// outputs, so the critic's Q values and targets, stay fp32). Weights,
+// gradients and Adam's moments stay fp32 either way.
+enum class Products { fp32, bf16, bf16_backward };
 
 struct MlpGrad {
   std::vector<Matrix> dW;

@@ -46,7 +46,7 @@ std::string TrainConfig::describe() const {
   if (shield) o << ";shield=" << reward.shield_cost;  // only when on, so that earlier checkpoints resume
   if (shield && shield_share < 1.0) o << ",share=" << shield_share;
   if (reward.lateral_cost != 0.0) o << ";lateral=" << reward.lateral_cost;  // likewise
-  if (learner.products == Products::bf16) o << ";products=bf16";      // likewise
+  if (learner.products != Products::fp32) o << ";products=" << (learner.products == Products::bf16 ? "bf16" : "bf16-backward");  // likewise
   // The scenes and the validation only when they differ from the defaults,
   // so that checkpoints of default runs written before these keys resume.
   if (const std::string scenes = describe_scenes(scene_kinds()); scenes != describe_scenes(TrainConfig{}.scene_kinds()))
@@ -207,8 +207,8 @@ Result<TrainConfig> parse_train_config(const std::string& yaml_text, const std::
       l.number("target_noise", c.learner.target_noise, 0.0, 10.0);
       l.number("target_noise_clip", c.learner.target_noise_clip, 0.0, 10.0);
       std::string products = "fp32";
-      l.text("products", products, {"fp32", "bf16"});
-      c.learner.products = products == "bf16" ? Products::bf16 : Products::fp32;
+      l.text("products", products, {"fp32", "bf16", "bf16-backward"});
+      c.learner.products = products == "bf16" ? Products::bf16 : products == "bf16-backward" ? Products::bf16_backward : Products::fp32;
       if (c.buffer_size < static_cast<std::size_t>(c.learner.batch_size))
         l.fail(l.child("buffer_size"), "learner.buffer_size", "is below learner.batch_size (" + std::to_string(c.learner.batch_size) + ")");
     }
