@@ -247,13 +247,14 @@ TEST(AgvEval, TheEpisodesCsvAgreesWithTheSummaryAndPickReplaysOneEpisode) {
   std::string header;
   std::getline(in, header);
   ASSERT_EQ(header, "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
-                    "agents_driven,agents_arrived,agents_at_fault,contact_bearing_deg,speed_at_contact_mps");
+                    "agents_driven,agents_arrived,agents_at_fault,contact_bearing_deg,speed_at_contact_mps,agv_planners");
   std::map<std::string, int> successes, rows;
   std::vector<std::vector<std::string>> lines;
   for (std::string line; std::getline(in, line);) {
     const auto f = csv_fields(line);
-    ASSERT_EQ(f.size(), 18u) << line;
+    ASSERT_EQ(f.size(), 19u) << line;
     EXPECT_EQ(f[13], "1") << "random-dynamic has one AGV that drives itself: " << line;
+    EXPECT_TRUE(f[18] == "tentacle-rule" || f[18] == "drl") << "its planner is the rule or the shipped model: " << line;
     EXPECT_LE(std::stoi(f[14]), 1) << line;
     EXPECT_LE(std::stoi(f[15]), 1) << line;
     EXPECT_EQ(f[0], "random-dynamic");

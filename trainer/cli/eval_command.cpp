@@ -84,13 +84,22 @@ std::string csv_text(const std::string& v) {
   return out + "\"";
 }
 
-// One row per episode and planner: which scenario failed, how, and what stood
-// nearest at the end (a timeout's reason), to pick one for --pick --video.
+// The other AGVs' planners in scenario order, ';' between them ("" without any).
+std::string agv_planners(const sim::Scenario& sc) {
+  std::string out;
+  for (const sim::AgvSpec& a : sc.agvs) out += (out.empty() ? "" : ";") + a.planner;
+  return out;
+}
+
+// One row per episode and planner: which scenario failed, how, what stood
+// nearest at the end (a timeout's reason) and what drove the other AGVs (a
+// tentacle-rule AGV has no recovery: one stuck beside an obstacle stands for
+// good), to pick one for --pick --video.
 std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenario>& scenarios,
                          const std::vector<std::pair<std::string, std::vector<eval::EpisodeMetrics>>>& per_planner) {
   std::ostringstream csv;
   csv << "suite,planner,episode,scenario,outcome,contact,at_fault,steps,time_s,min_clearance_m,rms_lateral_m,nearest_at_end,gap_at_end_m,"
-         "agents_driven,agents_arrived,agents_at_fault,contact_bearing_deg,speed_at_contact_mps\n";
+         "agents_driven,agents_arrived,agents_at_fault,contact_bearing_deg,speed_at_contact_mps,agv_planners\n";
   for (const auto& [planner, episodes] : per_planner)
     for (std::size_t i = 0; i < episodes.size(); ++i) {
       const eval::EpisodeMetrics& e = episodes[i];
@@ -98,7 +107,7 @@ std::string episodes_csv(const std::string& suite, const std::vector<sim::Scenar
           << csv_text(e.contact_with) << "," << e.at_fault_collision << "," << e.steps << "," << json_number(e.time_s) << "," << e.min_clearance << ","
           << e.rms_lateral << "," << csv_text(e.nearest_at_end) << "," << json_number(e.gap_at_end) << "," << e.agents_driven << ","
           << e.agents_arrived << "," << e.agents_at_fault << "," << csv_number(e.contact_bearing_deg) << "," << csv_number(e.speed_at_contact)
-          << "\n";
+          << "," << csv_text(agv_planners(scenarios[i])) << "\n";
     }
   return csv.str();
 }
