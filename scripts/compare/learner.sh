@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # Learner updates per second, agv-tentacle (Eigen) and PyTorch side by side in
 # one run, same network sizes, both on one thread: prints both and the ratio.
-# PRODUCTS=bf16 times ours with the products in bfloat16 (learner.products;
-# CPUs with AVX512_BF16 only), PyTorch in fp32 as always.
+# PRODUCTS=bf16 (or bf16-backward) times ours with the products in bfloat16
+# (learner.products; CPUs with AVX512_BF16 only), PyTorch in fp32 as always.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash scripts/setup-compare
 hidden="${1:-128}"; batch="${2:-256}"
 case "${PRODUCTS:-fp32}" in
   fp32) filter='learner/ddpg/' ;;
-  bf16) filter='learner/ddpg-bf16/' ;;
-  *) echo "PRODUCTS must be fp32 or bf16" >&2; exit 2 ;;
+  bf16 | bf16-backward) filter="learner/ddpg-${PRODUCTS}/" ;;
+  *) echo "PRODUCTS must be fp32, bf16 or bf16-backward" >&2; exit 2 ;;
 esac
 ours=$(build/bin/agv bench learner --hidden "$hidden" --batch "$batch" --json --min-time 5 \
          --benchmark-args=--benchmark_filter="$filter" | /usr/bin/python3 -c \

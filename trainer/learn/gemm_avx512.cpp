@@ -63,12 +63,21 @@ void column_pointers(const BBlock<T>& b, int cols, const T* (&column)[kCols]) {
   for (int j = 0; j < kCols; ++j) column[j] = b.data + static_cast<std::size_t>(std::min(j, cols - 1)) * b.j_step;
 }
 
+// The mask of a vector's first n lanes (all 16 from n = 16 on, none below 1).
+inline __mmask16 first(int n) { return n >= 16 ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1u << std::max(n, 0)) - 1u); }
+
+// A kernel's 8 x V fp32 sums, zeroed.
+template <int V>
+__attribute__((target("avx512f"))) inline void zero_sums(__m512 (&acc)[kCols][V]) {
+  for (int j = 0; j < kCols; ++j)
+    for (int v = 0; v < V; ++v) acc[j][v] = _mm512_setzero_ps();
+}
+
 // C[0..rows, 0..cols] += the kernel's sums.
 template <int V>
 __attribute__((target("avx512f"))) inline void add_sums(__m512 (&acc)[kCols][V], float* c, std::size_t ldc, int rows, int cols) {
   for (int v = 0; v < V; ++v) {
-    const int left = rows - v * kRows;
-    const __mmask16 mask = left >= kRows ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1u << left) - 1u);
+    const __mmask16 mask = first(rows - v * kRows);
     for (int j = 0; j < cols; ++j) {
       float* col = c + static_cast<std::size_t>(j) * ldc + v * kRows;
       _mm512_mask_storeu_ps(col, mask, _mm512_add_ps(_mm512_maskz_loadu_ps(mask, col), acc[j][v]));
@@ -85,8 +94,7 @@ __attribute__((target("avx512f"))) void kernel(int k, const float* a, std::size_
   const float* column[kCols];
   column_pointers(b, cols, column);
   __m512 acc[kCols][V];
-  for (int j = 0; j < kCols; ++j)
-    for (int v = 0; v < V; ++v) acc[j][v] = _mm512_setzero_ps();
+  zero_sums<V>(acc);
   for (int p = 0; p < k; ++p) {
     __m512 av[V];
     for (int v = 0; v < V; ++v) av[v] = _mm512_loadu_ps(a + v * a_block + static_cast<std::size_t>(p) * kRows);
@@ -114,7 +122,6 @@ AGV_BF16 inline __m512i bf16_lanes(const float* p, __mmask16 mask) {
 AGV_BF16 inline __m256i bf16_lanes8(const float* p, __mmask8 mask) {
   return _mm256_maskz_cvtepu16_epi32(0xFF, reinterpret_cast<__m128i>(_mm256_cvtneps_pbh(_mm256_maskz_loadu_ps(mask, p))));
 }
-inline __mmask16 first(int n) { return n >= 16 ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1u << std::max(n, 0)) - 1u); }
 
 // 32 consecutive floats (those from `left` on read as 0) as 16 pairs.
 AGV_BF16 inline __m512i bf16_pairs(const float* p, int left) {
@@ -173,8 +180,7 @@ AGV_BF16 void kernel_bf16(int pairs, const std::uint32_t* a, std::size_t a_block
   const std::uint32_t* column[kCols];
   column_pointers(b, cols, column);
   __m512 acc[kCols][V];
-  for (int j = 0; j < kCols; ++j)
-    for (int v = 0; v < V; ++v) acc[j][v] = _mm512_setzero_ps();
+  zero_sums<V>(acc);
   for (int q = 0; q < pairs; ++q) {
     __m512bh av[V];
     for (int v = 0; v < V; ++v) av[v] = reinterpret_cast<__m512bh>(_mm512_loadu_si512(a + v * a_block + static_cast<std::size_t>(q) * kRows));
