@@ -15,6 +15,8 @@ add_library(agv_runtime
   src/rear_memory.cpp
   src/back_up.cpp
   src/state_builder.cpp
+  src/movers.cpp
+  src/give_way.cpp
   src/scan_resampler.cpp
   src/action.cpp
   src/model_error.cpp

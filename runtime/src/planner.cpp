@@ -43,6 +43,7 @@ const char* to_string(DecisionReason r) {
     case DecisionReason::policy_stop: return "policy_stop";
     case DecisionReason::recovery: return "recovery";
     case DecisionReason::backing_up: return "backing_up";
+    case DecisionReason::giving_way: return "giving_way";
     case DecisionReason::driving: return "driving";
   }
   return "unknown";
@@ -55,6 +56,7 @@ Result<Planner, ModelError> Planner::create(std::shared_ptr<const CompiledModel>
   AGV_RETURN_IF_ERROR(cfg.shield.validate());
   AGV_RETURN_IF_ERROR(cfg.recovery.validate());
   AGV_RETURN_IF_ERROR(cfg.back_up.validate());
+  AGV_RETURN_IF_ERROR(cfg.give_way.validate());
   AGV_RETURN_IF_ERROR(check_in_range({{"arrival_tolerance", cfg.arrival_tolerance, 0.0, 1000.0},
                                       {"max_off_path", cfg.max_off_path, 0.01, 1000.0}}));
   PlannerConfig chosen = cfg;
@@ -95,7 +97,8 @@ Planner::Planner(std::shared_ptr<const CompiledModel> model, const PlannerConfig
       builder_(cfg.spec),
       state_(cfg.spec.size()),
       output_(cfg.action.size()),
-      back_up_(cfg.back_up, cfg.spec, cfg.shield.body_front) {
+      back_up_(cfg.back_up, cfg.spec, cfg.shield.body_front),
+      give_way_(cfg.spec) {
   builder_.set_lane_returns(cfg.lane_returns);
 }
 
@@ -165,6 +168,10 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
     d.tentacle = d.action.family.middle(), d.curvature = back->curvature, d.speed = -back->speed;
     d.reason = DecisionReason::backing_up;
   }
+  // Into the oncoming half only when nothing comes the other way there.
+  give_way_.observe(cfg_.give_way, builder_);
+  if (d.speed > 0.0 && give_way_.waits(cfg_.give_way, pose, builder_.projection(), d.curvature))
+    d.reason = DecisionReason::giving_way, d.speed = 0.0;
   // The path says where to go only near it and before its end.
   const PathProjection& p = builder_.projection();
   if (std::abs(p.lateral) > cfg_.max_off_path) d.reason = DecisionReason::off_path, d.speed = 0.0;

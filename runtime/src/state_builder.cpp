@@ -188,6 +188,7 @@ void StateBuilder::update_motion(const Observation& obs, const BodyFrame& frame,
 void StateBuilder::update_closing(const Observation& obs, const BodyFrame& frame, double dt) {
   std::fill(closing_.begin(), closing_.end(), 0.0f);
   own_motion_exact_ = false;
+  moved_.dt = 0.0f;
   if (dt <= 0.0) return;
   Vec2 shift = frame.of(previous_pose_.position());
   double turn = wrap_angle(previous_pose_.theta - obs.pose.theta);
@@ -253,6 +254,11 @@ void StateBuilder::update_closing(const Observation& obs, const BodyFrame& frame
   for (int k = 0; k < sectors; ++k)
     if (laser_min_[k] < far && predicted_[k] < far) closing_[k] = std::max(0.0f, (predicted_[k] - laser_min_[k]) * inv_dt);
   moved_ = {c, s, tx, ty, static_cast<float>(dt)};
+}
+
+FrameChange StateBuilder::frame_change() const {
+  const Vec2 mount = spec_.laser.mount;  // moved_ takes points to the scanner, the frame change to o
+  return {moved_.c, moved_.s, {moved_.tx + mount.x, moved_.ty + mount.y}, moved_.dt};
 }
 
 // The sector's nearest laser return now, and the previous scan's return

@@ -355,7 +355,7 @@ TEST(AgvEval, ADecisionsCsvSaysWhyEveryStepDroveOrStood) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "planner,step,time_s,x,y,theta_rad,speed_mps,curvature_per_m,tentacle,reason,shield_intervened,free_ds_m,best_free_ds_m,nearest_return_m");
-  const std::set<std::string> reasons{"driving", "shield_stop", "policy_stop", "recovery", "backing_up", "arrived", "off_path", "bad_input"};
+  const std::set<std::string> reasons{"driving", "shield_stop", "policy_stop", "recovery", "backing_up", "giving_way", "arrived", "off_path", "bad_input"};
   std::map<std::string, int> seen;
   int rows = 0, blocked_ahead = 0;
   while (std::getline(in, line)) {

@@ -194,7 +194,7 @@ Result<PolicyFactory> planner_factory(const std::string& name, const std::shared
     PlannerConfig pc;
     pc.spec = spec;
     // drl judges the policy itself; drl+shield drives as a vehicle does (shield, recovery, backing up).
-    pc.shield.enabled = pc.recovery.enabled = pc.back_up.enabled = name == "drl+shield";
+    pc.shield.enabled = pc.recovery.enabled = pc.back_up.enabled = pc.give_way.enabled = name == "drl+shield";
     if (auto check = Planner::create(model, pc); !check.ok()) return check.status();
     return PolicyFactory([model, pc]() -> Result<std::unique_ptr<policies::Policy>> {
       auto planner = Planner::create(model, pc);

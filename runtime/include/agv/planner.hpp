@@ -14,6 +14,7 @@
 
 #include "agv/action.hpp"
 #include "agv/back_up.hpp"
+#include "agv/give_way.hpp"
 #include "agv/global_path.hpp"
 #include "agv/model_self_test.hpp"
 #include "agv/onnx_model.hpp"
@@ -41,6 +42,7 @@ struct PlannerConfig {
   bool lane_returns = true;
   RecoveryConfig recovery;  // drive on when the AGV stands with a clear way (agv/recovery.hpp)
   BackUpConfig back_up;     // back out of a dead end, or away from what comes at a waiting AGV (agv/back_up.hpp)
+  GiveWayConfig give_way;   // wait in its own half for an AGV coming the other way in the oncoming one (agv/give_way.hpp)
 };
 
 struct DecisionTimings {
@@ -56,6 +58,7 @@ enum class DecisionReason {
   policy_stop,  // the actor chose to stop
   recovery,     // the AGV stood for recovery.stuck_after with a clear way: on the clear tentacle nearest the target
   backing_up,   // back the way it came, or straight (speed < 0): the way ahead is shut, or something comes at the waiting AGV
+  giving_way,   // a forward move into the oncoming half waits for what comes the other way there: stop
   driving,      // on the actor's tentacle, or the shield's nearest safe one (shield_intervened)
 };
 const char* to_string(DecisionReason r);
@@ -124,6 +127,7 @@ class Planner {
   std::vector<std::string> unseen_sectors_;
   Recovery recovery_;
   BackUp back_up_;
+  GiveWay give_way_;
   double last_speed_ = 0.0;
   void hold_stop_for_closing(ShieldResult& s, double stamp);
   double closing_until_ = -1.0;  // [s] the shield's stop for something closing in holds until then

@@ -30,6 +30,17 @@ struct Observation {
   double yaw_rate = kUnknownYawRate;
 };
 
+// How the previous scan's body frame lies in the last one's: a point p of
+// the previous body frame is at R(c, s) p + shift now, had it stood.
+// dt = 0: the last build had no usable previous scan (none, a stamp gap).
+struct FrameChange {
+  float c = 1.0f, s = 0.0f;
+  Vec2 shift;
+  float dt = 0.0f;  // [s] between the two scans
+  Vec2 rotate(Vec2 v) const { return {c * v.x - s * v.y, s * v.x + c * v.y}; }  // a direction of the previous frame
+  Vec2 apply(Vec2 p) const { return shift + rotate(p); }
+};
+
 class StateBuilder {
  public:
   explicit StateBuilder(const StateSpec& spec);
@@ -65,6 +76,8 @@ class StateBuilder {
   // Whether the last closing speeds took the AGV's turn out too (its pose
   // changed as its speed says, or its yaw rate was given), not only its speed.
   bool own_motion_exact() const { return own_motion_exact_; }
+  // The AGV's own motion between the last two scans, as the closing speeds took it out.
+  FrameChange frame_change() const;
   std::span<const float> sector_range() const { return range_; }  // [m] the last scan's sector minima
   int blind_sectors() const { return blind_sectors_; }  // sectors the last scan could not see (laser_scan.hpp)
   double sector_angle(int k) const { return sector_angle_[k]; }  // centre of sector k, body frame [rad]
