@@ -11,6 +11,7 @@ add_executable(agv_runtime_tests
   runtime/state_test.cpp
   runtime/action_test.cpp
   runtime/rear_memory_test.cpp
+  runtime/give_way_test.cpp
   runtime/cpu_isa_test.cpp
 )
 target_link_libraries(agv_runtime_tests PRIVATE agv_runtime agv_alloc_counter GTest::gtest_main)

@@ -13,6 +13,7 @@
 #include "agv/safety_shield.hpp"
 #include "agv/testing/alloc_counter.hpp"
 #include "export/actor_export.hpp"
+#include "scans.hpp"
 
 namespace agv {
 namespace {
@@ -57,15 +58,7 @@ GlobalPath straight_path() {
 
 // Ranges of the default laser at `pose` seeing only the given circles.
 std::vector<float> scan_of(const PlannerConfig& cfg, const Pose2& pose, const std::vector<Circle>& circles) {
-  const LaserConfig& l = cfg.spec.laser;
-  std::vector<float> r(l.beams, std::numeric_limits<float>::infinity());
-  const Vec2 origin = to_world(pose, l.mount);
-  for (int i = 0; i < l.beams; ++i) {
-    const double a = pose.theta + l.angle(i);
-    for (const Circle& c : circles)
-      if (auto t = ray_circle(origin, {std::cos(a), std::sin(a)}, c); t && *t < r[i]) r[i] = static_cast<float>(*t);
-  }
-  return r;
+  return testing::scan_of(cfg.spec.laser, pose, circles);
 }
 
 TEST(Planner, DrivesTheActorsChoiceWhenClear) {
@@ -598,6 +591,31 @@ TEST(Planner, RecoveryDrivesOnWhenThePolicyStandsWithAClearWay) {
   // start: waited for, not driven at.
   const auto person = [](int i) { return std::vector<Circle>{{{6.0 - 0.11 * i, 0.0}, 0.3}}; };
   for (const Decision& d : run(cfg, person, 2.5)) EXPECT_NE(d.reason, DecisionReason::recovery);
+}
+
+// A swerve into the oncoming half waits while an AGV comes the other way
+// there (agv/give_way.hpp); it drives where nothing comes, or with give_way off.
+TEST(Planner, GivesWayToWhatComesTheOtherWayInTheOncomingHalf) {
+  PlannerConfig cfg;
+  const GlobalPath path = straight_path();
+  const std::vector<float> swerve_left = straight_ahead(cfg, 1);  // a tentacle curving left, into the oncoming half within 1 m
+  auto last_decision = [&](const PlannerConfig& c, double lateral) {
+    auto planner = std::move(Planner::create(compile(constant_actor(c, swerve_left)), c)).value();
+    Decision d;
+    for (int i = 0; i < 6; ++i) {
+      const Pose2 pose{2, 0, 0};
+      d = planner.decide(scan_of(c, pose, {{{6.0 - 0.04 * i, lateral}, 0.25}}), pose, path, 0.0, -1.0, 100.0 + 0.1 * i);
+    }
+    return d;
+  };
+  const Decision waiting = last_decision(cfg, 0.5);
+  EXPECT_EQ(waiting.reason, DecisionReason::giving_way);
+  EXPECT_EQ(waiting.speed, 0.0);
+  EXPECT_TRUE(waiting.stop);
+  EXPECT_EQ(last_decision(cfg, -0.6).reason, DecisionReason::driving) << "it comes in the AGV's own half: the shield's";
+  PlannerConfig off = cfg;
+  off.give_way.enabled = false;
+  EXPECT_EQ(last_decision(off, 0.5).reason, DecisionReason::driving);
 }
 
 // Standing while something comes at it, the AGV backs straight up over the
