@@ -216,8 +216,7 @@ void StateBuilder::update_closing(const Observation& obs, const BodyFrame& frame
   float* dist2 = moved_dist2_.data();
   const float* bc = beam_cos_.data();
   const float* bs = beam_sin_.data();
-  int reach = 0;  // the most beams any return moved across
-#pragma omp simd reduction(max : reach)
+#pragma omp simd
   for (int i = 0; i < n; ++i) {
     const float ux = tx + c * px[i] - s * py[i], uy = ty + s * px[i] + c * py[i];  // NaN: no return
     const float along = ux * bc[i] + uy * bs[i], across = bc[i] * uy - bs[i] * ux;
@@ -226,28 +225,30 @@ void StateBuilder::update_closing(const Observation& obs, const BodyFrame& frame
     const float raw = across / along * per_beam, limit = static_cast<float>(n);
     const float offset = ahead ? (raw < -limit ? -limit : (raw > limit ? limit : raw)) : 0.0f;
     const int j = i + static_cast<int>(std::round(offset));
-    const bool lands = ahead & (j >= 0) & (j < n);
-    beam[i] = lands ? j : -1;
+    beam[i] = (ahead & (j >= 0) & (j < n)) ? j : -1;
     dist2[i] = ux * ux + uy * uy;
-    const int moved = lands ? (j > i ? j - i : i - j) : 0;
-    reach = reach > moved ? reach : moved;
   }
-  // The nearest per sector (compared squared: the root is monotone), over
-  // the returns that now lie in it: only those of beams within `reach` of
-  // the sector can (a step moves a return a few beams at most), in a pass
-  // per sector the compiler vectorizes.
+  // The nearest per sector (compared squared: the root is monotone). A step
+  // moves a return a few beams at most, so consecutive returns land in one
+  // sector for long runs: the run's minimum stays in a register until the
+  // sector changes (a minimum stored back to predicted_ every beam made each
+  // beam wait for the last one's store).
+  std::fill(predicted_.begin(), predicted_.end(), std::numeric_limits<float>::infinity());
   float* predicted = predicted_.data();
-  const float inf = std::numeric_limits<float>::infinity();
-  for (int k = 0; k < sectors; ++k) {
-    const int first = static_cast<int>(sector_first_[k]), end = static_cast<int>(sector_first_[k + 1]);
-    float m = inf;
-#pragma omp simd reduction(min : m)
-    for (int i = std::max(0, first - reach); i < std::min(n, end + reach); ++i) {
-      const float d = (beam[i] >= first) & (beam[i] < end) ? dist2[i] : inf;
-      m = m < d ? m : d;
+  const int* sector_of = sector_of_beam_.data();
+  int run_sector = -1;
+  float run_min = 0.0f;
+  for (int i = 0; i < n; ++i) {
+    if (beam[i] < 0) continue;
+    const int k = sector_of[beam[i]];
+    if (k != run_sector) {
+      if (run_sector >= 0) predicted[run_sector] = std::min(predicted[run_sector], run_min);
+      run_sector = k, run_min = dist2[i];
+    } else {
+      run_min = std::min(run_min, dist2[i]);
     }
-    predicted[k] = m;
   }
+  if (run_sector >= 0) predicted[run_sector] = std::min(predicted[run_sector], run_min);
   for (float& p : predicted_) p = std::sqrt(p);
   const float far = static_cast<float>(0.999 * laser.range_max), inv_dt = static_cast<float>(1.0 / dt);
   for (int k = 0; k < sectors; ++k)
