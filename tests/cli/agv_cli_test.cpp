@@ -89,6 +89,9 @@ TEST(AgvSim, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(agv("sim").exit_code, 2);
   EXPECT_EQ(agv("frobnicate").exit_code, 2);
   EXPECT_EQ(agv("sim --scenario paper-straight --png /no/such/dir/x.png").exit_code, 2);
+  const CommandResult traffic = agv("drive --ros2 --traffic sideways");
+  EXPECT_EQ(traffic.exit_code, 2);
+  EXPECT_NE(traffic.err.find("--traffic"), std::string::npos) << traffic.err;
 }
 
 TEST(AgvSim, RandomScenarioIsSeeded) {

@@ -23,6 +23,7 @@ struct DriveArgs {
   std::string model = files::data_path("models/agv_actor.onnx");
   std::vector<double> mount;
   std::vector<std::string> trust;
+  std::string traffic = "right";
   ros2::VehicleConfig cfg;
 };
 
@@ -39,6 +40,8 @@ int run_drive(DriveArgs a) {
   if (!a.mount.empty()) a.cfg.scan_mount = std::array<double, 3>{a.mount[0], a.mount[1], a.mount[2]};
   PlannerConfig pc;
   pc.spec = sim::state_spec_for(sim::EnvConfig{});
+  pc.give_way.enabled = a.traffic != "none";
+  pc.give_way.keep_left = a.traffic == "left";
   std::signal(SIGINT, drive_stop);
   std::signal(SIGTERM, drive_stop);
   std::string last_reason;
@@ -85,6 +88,8 @@ Runner add_drive_command(CLI::App& app) {
       ->check(CLI::Range(-100.0, 100.0));
   sub->add_option("--aisle-width", a->cfg.aisle_width, "Aisle width around the received path [m]")->check(CLI::Range(0.5, 50.0));
   sub->add_option("--seconds", a->cfg.seconds, "Run this long")->check(finite_positive());
+  sub->add_option("--traffic", a->traffic, "The side the site's AGVs keep to: right (default), left, or none (no giving way in its own half)")
+      ->check(CLI::IsMember({"right", "left", "none"}));
   sub->add_option("--trust", a->trust, "Public key(s) whose signed models it takes over agv/policy (agv keygen); none: it keeps its model")
       ->check(CLI::ExistingFile);
   sub->add_option("--vehicle-id", a->cfg.vehicle_id, "Its name in agv fleet and in model events");
