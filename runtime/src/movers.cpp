@@ -47,7 +47,7 @@ void MoverTracker::cluster(const MoverConfig& cfg, std::span<const float> xs, st
     float sx = 0.0f, sy = 0.0f;
 #pragma omp simd reduction(+ : sx, sy)
     for (int i = first; i < end; ++i) sx += x[i], sy += y[i];
-    current_[count_++] = Mover{(1.0 / (end - first)) * Vec2{sx, sy}, {}, first, end, 0};
+    current_[count_++] = Mover{(1.0 / (end - first)) * Vec2{sx, sy}, {}, 0};
   };
   // The breaks, eight beams at a time: most words of a scan hold none.
   int first = 0;

@@ -44,7 +44,6 @@ class GiveWay {
   // Whether a forward move along `curvature` from `pose` waits (the
   // projection is the builder's, onto the path the AGV follows).
   bool waits(const GiveWayConfig& cfg, const Pose2& pose, const PathProjection& projection, double curvature) const;
-  const MoverTracker& tracker() const { return tracker_; }
 
  private:
   bool oncoming_mover(const GiveWayConfig& cfg, const BodyFrame& frame, const PathProjection& projection) const;

@@ -39,9 +39,8 @@ struct MoverConfig {
 
 struct Mover {
   Vec2 centroid;           // of its returns, body frame [m]
-  Vec2 velocity;           // its own [m/s] (the AGV's motion taken out), body frame
-  int first = 0, end = 0;  // its beams, [first, end)
-  int matched = 0;         // scans in a row it was matched to the one before (0: new, velocity 0)
+  Vec2 velocity;   // its own [m/s] (the AGV's motion taken out), body frame
+  int matched = 0;  // scans in a row it was matched to the one before (0: new, velocity 0)
 };
 
 class MoverTracker {
@@ -53,7 +52,6 @@ class MoverTracker {
   // scan) starts every cluster new.
   void update(const MoverConfig& cfg, std::span<const float> xs, std::span<const float> ys, const FrameChange& change);
   std::span<const Mover> movers() const { return std::span(current_).first(count_); }
-  void reset() { count_ = previous_count_ = 0; }
 
  private:
   void cluster(const MoverConfig& cfg, std::span<const float> xs, std::span<const float> ys);
