@@ -38,8 +38,8 @@ struct MoverConfig {
 };
 
 struct Mover {
-  Vec2 centroid;           // of its returns, body frame [m]
-  Vec2 velocity;   // its own [m/s] (the AGV's motion taken out), body frame
+  Vec2 centroid;    // of its returns, body frame [m]
+  Vec2 velocity;    // its own [m/s] (the AGV's motion taken out), body frame
   int matched = 0;  // scans in a row it was matched to the one before (0: new, velocity 0)
 };
 
