@@ -45,10 +45,14 @@ std::optional<BackUpMove> BackUp::step(const BackUpConfig& cfg, const Pose2& pos
   if (!cfg.enabled) return std::nullopt;  // nor is the memory kept: switched on later, it backs up once it has a trail
   memory_.record(pose, builder.points_x(), builder.points_y(), stamp);
   if (backing_) {
+    // Done after its distance, or after twice the time that takes: a pose
+    // that does not follow (the vehicle's rear field holds it, or the
+    // localisation froze) must not keep it reversing.
     const double left = distance_ - norm(pose.position() - from_);
-    if (left > 0.0 && free_behind(cfg, pose, stamp, move_.curvature, left + cfg.margin, builder) >= left + cfg.margin - 1e-9)
+    const bool in_time = stamp >= since_ && stamp - since_ <= 2.0 * distance_ / move_.speed;
+    if (left > 0.0 && in_time && free_behind(cfg, pose, stamp, move_.curvature, left + cfg.margin, builder) >= left + cfg.margin - 1e-9)
       return move_;
-    backing_ = have_stop_ranges_ = false;  // done: the planner's turn, a new stop starts afresh
+    backing_ = have_stop_ranges_ = cold_ = false;  // done: the planner's turn, a new stop starts afresh
     return std::nullopt;
   }
   if (!standing) {
@@ -66,6 +70,10 @@ std::optional<BackUpMove> BackUp::step(const BackUpConfig& cfg, const Pose2& pos
   const bool out_of_dead_end = shut && cfg.when_shut;
   const int approaching = approaching_sector(cfg, builder);
   if (!(out_of_dead_end || approaching >= 0)) return std::nullopt;
+  // No trail at all (not even ahead, as after a turn on the spot): out of a
+  // dead end it backs straight over ground it never saw, under the vehicle's
+  // rear field (cold_start).
+  cold_ = out_of_dead_end && cfg.cold_start && !memory_.has_trail(pose, cfg.min_distance, stamp);
   move_ = {cfg.speed, 0.0};
   if (approaching >= 0 && std::abs(builder.sector_angle(approaching)) >= cfg.escape_bearing &&
       builder.sector_approach(approaching) >= cfg.escape_min_approach)
@@ -76,9 +84,10 @@ std::optional<BackUpMove> BackUp::step(const BackUpConfig& cfg, const Pose2& pos
   // swings the rear sideways, across the way of a mover beside it.
   if (const auto k = out_of_dead_end && cfg.along_trail ? trail_curvature(cfg, pose, stamp) : std::nullopt; k && *k != 0.0)
     if (const double d = clear_distance(cfg, pose, stamp, *k, builder); d > 0.0 && d >= distance_) move_.curvature = *k, distance_ = d;
-  if (distance_ <= 0.0) return std::nullopt;
+  if (distance_ <= 0.0) return cold_ = false, std::nullopt;
   backing_ = true;
   from_ = pose.position();
+  since_ = stamp;
   return move_;
 }
 
@@ -154,7 +163,8 @@ double BackUp::free_behind(const BackUpConfig& cfg, const Pose2& pose, double st
       }
     }
   }
-  // Up to there, strip by strip, over the trail.
+  // Up to there, strip by strip, over the trail (a cold start has none).
+  if (cold_) return free;
   for (int j = 0; j * kStrip < free; ++j) {
     const double back = j * kStrip, length = std::min(kStrip, free - back);
     if (!memory_.came_along(drive_arc(pose, curvature, -back), {-cfg.body_rear, 0.0}, {-cfg.body_rear - length, 0.0}, body_, stamp))

@@ -177,6 +177,7 @@ Decision Planner::decide(std::span<const float> scan, const Pose2& pose, const G
   if (std::abs(p.lateral) > cfg_.max_off_path) d.reason = DecisionReason::off_path, d.speed = 0.0;
   if (p.s >= path.length() - cfg_.arrival_tolerance) d.reason = DecisionReason::arrived, d.speed = 0.0;
   d.stop = d.speed == 0.0;
+  recovery_.commanded(cfg_.recovery, d.reason == DecisionReason::recovery, pose.position(), stamp);
   d.blind_sectors = builder_.blind_sectors();
   d.timings = {micros(t0, t1), micros(t1, t2), micros(t2, t3), micros(t0, t3)};
   last_speed_ = d.speed;

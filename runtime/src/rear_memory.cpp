@@ -88,6 +88,12 @@ std::size_t RearMemory::returns_in(const Pose2& pose, const Box& box, double sta
   return n;
 }
 
+bool RearMemory::has_trail(const Pose2& pose, double reach, double stamp) const {
+  for (int i = 0; i < trail_count_; ++i)
+    if (remembered(trail_stamp_[i], stamp) && norm2(trail_[i].position() - pose.position()) >= reach * reach) return true;
+  return false;
+}
+
 std::optional<Vec2> RearMemory::trail_behind(const Pose2& pose, double reach, double stamp) const {
   const int cap = static_cast<int>(trail_.size());
   const BodyFrame frame(pose);

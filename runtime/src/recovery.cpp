@@ -11,7 +11,8 @@ Status RecoveryConfig::validate() const {
   return check_in_range({{"recovery.stuck_after", stuck_after, 0.0, 3600.0},
                          {"recovery.drive_time", drive_time, 0.0, 3600.0},
                          {"recovery.speed", speed, 0.01, 2.0},
-                         {"recovery.progress_radius", progress_radius, 0.0, 10.0}});
+                         {"recovery.progress_radius", progress_radius, 0.0, 10.0},
+                         {"recovery.no_progress_after", no_progress_after, 0.1, 3600.0}});
 }
 
 namespace {
@@ -54,6 +55,14 @@ bool Recovery::held(const RecoveryConfig& cfg, bool driving, Vec2 position, doub
   return stamp - progress_since_ >= cfg.stuck_after;
 }
 
+void Recovery::commanded(const RecoveryConfig& cfg, bool driven, Vec2 position, double stamp) {
+  if (!driven || !cfg.check_progress) {
+    move_since_ = -1.0;
+    return;
+  }
+  if (move_since_ < 0.0 || norm(position - move_from_) > cfg.progress_radius) move_from_ = position, move_since_ = stamp;
+}
+
 RecoveryStep Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, bool held, double stamp,
                             const StateBuilder& builder, const TentacleFamily& family, Vec2 target) {
   if (!cfg.enabled || !standing) {
@@ -61,6 +70,11 @@ RecoveryStep Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shiel
     return {};
   }
   const bool recovering = recovering_until_ >= 0.0 && stamp < recovering_until_;
+  if (recovering && move_since_ >= 0.0 && stamp - move_since_ >= cfg.no_progress_after) {  // held where it is: shut
+    reset();
+    move_since_ = -1.0;
+    return {std::nullopt, true};
+  }
   if (!recovering) {
     if (recovering_until_ >= 0.0 || standing_since_ < 0.0) {  // a recovery ended, or the AGV just stopped
       recovering_until_ = -1.0;

@@ -550,6 +550,7 @@ TEST(Planner, RefusesTuningValuesOutOfBoundsByName) {
   EXPECT_EQ(refusal([](PlannerConfig& c) { c.shield.creep_speed = -0.1; }), "shield.creep_speed -0.1 is outside [0.01, 1]");
   EXPECT_EQ(refusal([](PlannerConfig& c) { c.shield.side_half_angle = 0.5; }), "shield.side_half_angle 0.5 is outside [0.7, 3.14159265]");
   EXPECT_EQ(refusal([](PlannerConfig& c) { c.recovery.speed = 5.0; }), "recovery.speed 5 is outside [0.01, 2]");
+  EXPECT_EQ(refusal([](PlannerConfig& c) { c.recovery.no_progress_after = 0.0; }), "recovery.no_progress_after 0 is outside [0.1, 3600]");
   EXPECT_EQ(refusal([](PlannerConfig& c) { c.max_off_path = 0.0; }), "max_off_path 0 is outside [0.01, 1000]");
 }
 
@@ -558,6 +559,7 @@ TEST(Planner, RefusesTuningValuesOutOfBoundsByName) {
 // with nothing clear, never towards something closing in, never when off.
 TEST(Planner, RecoveryDrivesOnWhenThePolicyStandsWithAClearWay) {
   PlannerConfig cfg;
+  cfg.recovery.check_progress = false;  // the vehicle here does not move: its poses do not follow the commands
   const GlobalPath path = straight_path();
   std::vector<float> stop = straight_ahead(cfg);
   stop.back() = 1.0f;
@@ -584,9 +586,10 @@ TEST(Planner, RecoveryDrivesOnWhenThePolicyStandsWithAClearWay) {
   PlannerConfig off = cfg;
   off.recovery.enabled = false;
   for (const Decision& d : run(off, empty, 3.0)) EXPECT_EQ(d.reason, DecisionReason::policy_stop);
-  // A wall of obstacles across the aisle just ahead: nothing is clear, it stands.
+  // A wall of obstacles across the aisle just ahead: nothing is clear, no
+  // recovery move (it stands, or backs out of the dead end: agv/back_up.hpp).
   const auto wall = [](int) { return std::vector<Circle>{{{2.55, -0.6}, 0.3}, {{2.55, 0.0}, 0.3}, {{2.55, 0.6}, 0.3}}; };
-  for (const Decision& d : run(cfg, wall, 3.0)) EXPECT_EQ(d.speed, 0.0);
+  for (const Decision& d : run(cfg, wall, 3.0)) EXPECT_LE(d.speed, 0.0);
   // A person walking at the AGV at 1.1 m/s, 2.2 m off when recovery would
   // start: waited for, not driven at.
   const auto person = [](int i) { return std::vector<Circle>{{{6.0 - 0.11 * i, 0.0}, 0.3}}; };
@@ -695,6 +698,25 @@ TEST(Planner, BacksUpFromWhatComesAtTheWaitingAgv) {
   PlannerConfig wait = cfg;
   wait.back_up.when_shut = false;
   EXPECT_FALSE(run(wait, true, wall, 3.0).backed()) << "without when_shut a dead end is waited in";
+  // Started there (no trail behind): out of the dead end it backs straight,
+  // under the vehicle's rear field, unless cold_start is off.
+  const Run cold = run(cfg, false, wall, 3.0);
+  ASSERT_TRUE(cold.backed()) << "cold_start is on by default";
+  for (const Decision& d : cold.decisions) EXPECT_TRUE(d.reason != DecisionReason::backing_up || d.curvature == 0.0) << "straight back";
+  PlannerConfig no_cold = cfg;
+  no_cold.back_up.cold_start = false;
+  EXPECT_FALSE(run(no_cold, false, wall, 3.0).backed());
+  // A pose that does not follow the back-up (here it never changes; on a
+  // vehicle its rear field holds it, or the localisation froze) ends it
+  // after twice the time its distance takes: 5 s at 0.2 m/s for 0.5 m.
+  const Run frozen = run(cfg, true, wall, 12.0);
+  int longest = 0;
+  for (int i = 0, run_length = 0; i < static_cast<int>(frozen.decisions.size()); ++i) {
+    run_length = frozen.decisions[i].reason == DecisionReason::backing_up ? run_length + 1 : 0;
+    longest = std::max(longest, run_length);
+  }
+  EXPECT_GE(longest, 45);
+  EXPECT_LE(longest, 51) << "2 * distance / speed, and a decision";
 }
 
 // Where the whole back_up.distance is not clear behind (a post it passed
@@ -829,14 +851,17 @@ TEST(Planner, AStopForSomethingClosingInFastHolds) {
 // A vehicle told to drive that does not move (its own safety field holds it)
 // stands too: after recovery.stuck_after without progress, recovery drives
 // slower; one that moves, or one whose poses do not follow the commands
-// (check_progress off), keeps driving the policy's tentacle.
+// (check_progress off), keeps driving the policy's tentacle. A recovery move
+// the field holds as well ends after recovery.no_progress_after as shut: the
+// AGV backs up, here straight under its rear field (a cold start: it has
+// never driven, so there is no trail behind).
 TEST(Planner, NoProgressWhileDrivingCountsAsStanding) {
   PlannerConfig cfg;
   const GlobalPath path = straight_path();
   auto run = [&](const PlannerConfig& c, double step_m) {
     auto planner = std::move(Planner::create(compile(constant_actor(c, straight_ahead(c))), c)).value();
     std::vector<Decision> out;
-    for (int i = 0; i <= 30; ++i) {
+    for (int i = 0; i <= 35; ++i) {
       const Pose2 pose{2 + step_m * i, 0, 0};
       out.push_back(planner.decide(scan_of(c, pose, {}), pose, path, 0.5, -1.0, 100.0 + 0.1 * i));
     }
@@ -844,10 +869,18 @@ TEST(Planner, NoProgressWhileDrivingCountsAsStanding) {
   };
   const std::vector<Decision> held = run(cfg, 0.0);
   for (int i = 0; i < 20; ++i) EXPECT_EQ(held[i].reason, DecisionReason::driving) << i;
-  for (int i = 20; i <= 30; ++i) {
+  for (int i = 20; i < 30; ++i) {
     EXPECT_EQ(held[i].reason, DecisionReason::recovery) << i;
     EXPECT_DOUBLE_EQ(held[i].speed, cfg.recovery.speed) << i;
   }
+  for (int i = 31; i <= 35; ++i) {  // within a decision of no_progress_after (1 s) of recovery
+    EXPECT_EQ(held[i].reason, DecisionReason::backing_up) << i;
+    EXPECT_DOUBLE_EQ(held[i].speed, -cfg.back_up.speed) << i;
+    EXPECT_EQ(held[i].curvature, 0.0) << "straight: there is no trail to follow";
+  }
+  PlannerConfig no_cold = cfg;
+  no_cold.back_up.cold_start = false;
+  for (const Decision& d : run(no_cold, 0.0)) EXPECT_NE(d.reason, DecisionReason::backing_up) << "no trail, no back-up";
   for (const Decision& d : run(cfg, 0.01)) EXPECT_EQ(d.reason, DecisionReason::driving) << "1 cm a decision is progress";
   PlannerConfig replayed = cfg;
   replayed.recovery.check_progress = false;

@@ -65,6 +65,7 @@ int run_replay(const ReplayArgs& a) {
   pc.scanners = {scanner};
   pc.unseen = a.unseen == "free" ? UnseenRule::free : UnseenRule::occupied;
   pc.recovery.check_progress = false;  // the logged robot does not drive the planner's commands
+  pc.back_up.cold_start = false;        // nor does it move where a back-up would take it: it never has a trail
   auto planner = Planner::create(*model, pc);
   if (!planner.ok()) return fail(planner.error());
   const std::vector<Vec2> line{{-1.0, 0.0}, {50.0, 0.0}};

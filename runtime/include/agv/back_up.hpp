@@ -19,7 +19,14 @@
 //     two AGVs nose to nose in the one gap beside an obstacle otherwise
 //     stand for good (README: a point or two gained in the suites with other
 //     AGVs, no collision, since the simulator's ego has its rear field too).
-// Only over ground its body came over within the rear memory's keep_for
+//     With `cold_start` (on by default) also where the memory holds no trail
+//     behind at all (the AGV has not driven since it started, or stood
+//     longer than keep_for): straight back over ground the laser never saw,
+//     which only the vehicle's rear protective field guards. Every AGV that
+//     reverses has one (ISO 3691-4 asks for protection in each direction of
+//     travel); one without must turn cold_start off. Without it an AGV started
+//     nose to an obstacle stands for good (README: multi-agv).
+// Only over ground its body came over (a cold start aside) within the rear memory's keep_for
 // (agv/rear_memory.hpp), and only while no return, remembered or in this
 // scan, comes deeper into the body's footprint (D_s's width) as it backs:
 // what the rear face sweeps over, `margin` beyond the end, and on an arc what
@@ -37,6 +44,7 @@ namespace agv {
 struct BackUpConfig {
   bool enabled = true;
   bool when_shut = true;         // also when recovery finds every tentacle blocked
+  bool cold_start = true;        // and then, with no trail behind, straight back under the vehicle's rear field
   double distance = 0.5;         // [m] per back-up, where that is clear
   double min_distance = 0.1;     // [m]: no back-up shorter than this
   double distance_step = 0.1;    // [m] shorter each try between distance and min_distance
@@ -105,9 +113,11 @@ class BackUp {
   Vec2 stop_position_;
   bool have_stop_ranges_ = false;
   bool backing_ = false;
-  Vec2 from_;
+  Vec2 from_;              // where the back-up under way started
+  double since_ = 0.0;     // and when
   BackUpMove move_;        // of the back-up under way
   double distance_ = 0.0;  // its length
+  bool cold_ = false;      // it started with no trail behind (cold_start): free_behind does not ask for one
 };
 
 }  // namespace agv

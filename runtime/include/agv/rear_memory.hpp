@@ -53,6 +53,9 @@ class RearMemory {
   // (x < 0 in its body frame), in that frame: where the AGV's centre was
   // `reach` back along the way it came, which need not be straight.
   std::optional<Vec2> trail_behind(const Pose2& pose, double reach, double stamp) const;
+  // Whether any remembered trail position lies at least `reach` from the
+  // pose's: the AGV has driven within keep_for (a cold start has not).
+  bool has_trail(const Pose2& pose, double reach, double stamp) const;
   // Room for every remembered return (returns_in's `out`).
   std::size_t capacity() const { return points_.size(); }
 

@@ -17,7 +17,13 @@
 // the planner does not see holds it, most often the vehicle's own safety
 // laser, whose protective field ahead stops it for an AGV waiting there on
 // the same errand; recovery then drives slower on a clear tentacle, which
-// that field lets through.
+// that field lets through. A recovery move that itself makes no progress for
+// `no_progress_after` (the field holds that one too: an AGV nose to an
+// obstacle, whose tentacles the shield finds clear for its braking distance
+// but whose field ahead is not) ends as `shut`, as if nothing were clear:
+// agv/back_up.hpp backs up then, where recovery alone would retry the same
+// move every stuck_after for good (README: an AGV of multi-agv nose to an
+// obstacle stood all episode).
 #include <optional>
 
 #include "agv/safety_shield.hpp"
@@ -34,6 +40,7 @@ struct RecoveryConfig {
   double speed = 0.3;        // [m/s]
   bool check_progress = true;     // off where poses do not follow the commands (a replayed log)
   double progress_radius = 0.05;  // [m]: driving that moves less in stuck_after is standing
+  double no_progress_after = 1.0; // [s] of a recovery move that moves less than progress_radius: shut (with check_progress)
 
   Status validate() const;  // every value within its bounds, named if not
 };
@@ -61,12 +68,17 @@ class Recovery {
   // (`driving`), has made no progress from `position` (world frame) for
   // cfg.stuck_after seconds.
   bool held(const RecoveryConfig& cfg, bool driving, Vec2 position, double stamp);
+  // Once per decision, after the planner's last word: whether its command is
+  // a recovery move (`driven`), and where the AGV is.
+  void commanded(const RecoveryConfig& cfg, bool driven, Vec2 position, double stamp);
   void reset() { standing_since_ = recovering_until_ = -1.0; }
 
  private:
   double standing_since_ = -1.0, recovering_until_ = -1.0;
   Vec2 progress_from_;
   double progress_since_ = -1.0;  // < 0: not driving
+  Vec2 move_from_;                 // where the recovery moves driven since move_since_ started
+  double move_since_ = -1.0;       // < 0: the last command was no recovery move
 };
 
 }  // namespace agv
