@@ -83,11 +83,15 @@ TEST(Movers, DropsWallsAndStartsAfreshAfterAGap) {
   ASSERT_NE(mover_near(tracker, {2.8, -0.5}), nullptr);
   s.see({0, 0, 0}, 0.0, scene);
   tracker.update(cfg, s.builder.points_x(), s.builder.points_y(), s.builder.frame_change());
-  EXPECT_EQ(mover_near(tracker, {2.8, -0.5})->matched, 1);
+  const Mover* matched = mover_near(tracker, {2.8, -0.5});
+  ASSERT_NE(matched, nullptr);
+  EXPECT_EQ(matched->matched, 1);
   s.stamp += s.spec.max_gap;  // a gap in time: the previous scan is not used
   s.see({0, 0, 0}, 0.0, scene);
   tracker.update(cfg, s.builder.points_x(), s.builder.points_y(), s.builder.frame_change());
-  EXPECT_EQ(mover_near(tracker, {2.8, -0.5})->matched, 0);
+  const Mover* fresh = mover_near(tracker, {2.8, -0.5});
+  ASSERT_NE(fresh, nullptr);
+  EXPECT_EQ(fresh->matched, 0);
 }
 
 TEST(Movers, ConfigOutOfBoundsIsNamed) {
