@@ -52,7 +52,7 @@ std::optional<BackUpMove> BackUp::step(const BackUpConfig& cfg, const Pose2& pos
     const bool in_time = stamp >= since_ && stamp - since_ <= 2.0 * distance_ / move_.speed;
     if (left > 0.0 && in_time && free_behind(cfg, pose, stamp, move_.curvature, left + cfg.margin, builder) >= left + cfg.margin - 1e-9)
       return move_;
-    backing_ = have_stop_ranges_ = cold_ = false;  // done: the planner's turn, a new stop starts afresh
+    backing_ = have_stop_ranges_ = false;  // done: the planner's turn, a new stop starts afresh
     return std::nullopt;
   }
   if (!standing) {
@@ -84,7 +84,7 @@ std::optional<BackUpMove> BackUp::step(const BackUpConfig& cfg, const Pose2& pos
   // swings the rear sideways, across the way of a mover beside it.
   if (const auto k = out_of_dead_end && cfg.along_trail ? trail_curvature(cfg, pose, stamp) : std::nullopt; k && *k != 0.0)
     if (const double d = clear_distance(cfg, pose, stamp, *k, builder); d > 0.0 && d >= distance_) move_.curvature = *k, distance_ = d;
-  if (distance_ <= 0.0) return cold_ = false, std::nullopt;
+  if (distance_ <= 0.0) return std::nullopt;
   backing_ = true;
   from_ = pose.position();
   since_ = stamp;

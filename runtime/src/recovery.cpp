@@ -46,21 +46,18 @@ std::optional<RecoveryMove> best_clear(const RecoveryConfig& cfg, const ShieldCo
 
 }  // namespace
 
+void Recovery::Stall::track(bool moving, Vec2 position, double stamp, double radius) {
+  if (!moving) since = -1.0;
+  else if (since < 0.0 || norm(position - from) > radius) from = position, since = stamp;
+}
+
 bool Recovery::held(const RecoveryConfig& cfg, bool driving, Vec2 position, double stamp) {
-  if (!cfg.enabled || !cfg.check_progress || !driving) {
-    progress_since_ = -1.0;
-    return false;
-  }
-  if (progress_since_ < 0.0 || norm(position - progress_from_) > cfg.progress_radius) progress_from_ = position, progress_since_ = stamp;
-  return stamp - progress_since_ >= cfg.stuck_after;
+  driving_.track(cfg.enabled && cfg.check_progress && driving, position, stamp, cfg.progress_radius);
+  return driving_.since >= 0.0 && stamp - driving_.since >= cfg.stuck_after;
 }
 
 void Recovery::commanded(const RecoveryConfig& cfg, bool driven, Vec2 position, double stamp) {
-  if (!driven || !cfg.check_progress) {
-    move_since_ = -1.0;
-    return;
-  }
-  if (move_since_ < 0.0 || norm(position - move_from_) > cfg.progress_radius) move_from_ = position, move_since_ = stamp;
+  recovery_.track(cfg.check_progress && driven, position, stamp, cfg.progress_radius);
 }
 
 RecoveryStep Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shield, bool standing, bool held, double stamp,
@@ -70,15 +67,14 @@ RecoveryStep Recovery::step(const RecoveryConfig& cfg, const ShieldConfig& shiel
     return {};
   }
   const bool recovering = recovering_until_ >= 0.0 && stamp < recovering_until_;
-  if (recovering && move_since_ >= 0.0 && stamp - move_since_ >= cfg.no_progress_after) {  // held where it is: shut
+  if (recovering && recovery_.since >= 0.0 && stamp - recovery_.since >= cfg.no_progress_after) {  // held where it is: shut
     reset();
-    move_since_ = -1.0;
     return {std::nullopt, true};
   }
   if (!recovering) {
     if (recovering_until_ >= 0.0 || standing_since_ < 0.0) {  // a recovery ended, or the AGV just stopped
       recovering_until_ = -1.0;
-      standing_since_ = held ? progress_since_ : stamp;  // held: it has stood since its last progress
+      standing_since_ = held ? driving_.since : stamp;  // held: it has stood since its last progress
     }
     if (stamp - standing_since_ < cfg.stuck_after) return {};
   }

@@ -26,8 +26,8 @@
 //     reverses has one (ISO 3691-4 asks for protection in each direction of
 //     travel); one without must turn cold_start off. Without it an AGV started
 //     nose to an obstacle stands for good (README: multi-agv).
-// Only over ground its body came over (a cold start aside) within the rear memory's keep_for
-// (agv/rear_memory.hpp), and only while no return, remembered or in this
+// Only over ground its body came over (a cold start aside) within the rear
+// memory's keep_for (agv/rear_memory.hpp), and only while no return, remembered or in this
 // scan, comes deeper into the body's footprint (D_s's width) as it backs:
 // what the rear face sweeps over, `margin` beyond the end, and on an arc what
 // the turning sides meet. The laser sees nothing straight behind: what entered there unseen
@@ -117,7 +117,7 @@ class BackUp {
   double since_ = 0.0;     // and when
   BackUpMove move_;        // of the back-up under way
   double distance_ = 0.0;  // its length
-  bool cold_ = false;      // it started with no trail behind (cold_start): free_behind does not ask for one
+  bool cold_ = false;      // set as each back-up starts: no trail at all (cold_start), free_behind asks for none
 };
 
 }  // namespace agv

@@ -75,10 +75,14 @@ class Recovery {
 
  private:
   double standing_since_ = -1.0, recovering_until_ = -1.0;
-  Vec2 progress_from_;
-  double progress_since_ = -1.0;  // < 0: not driving
-  Vec2 move_from_;                 // where the recovery moves driven since move_since_ started
-  double move_since_ = -1.0;       // < 0: the last command was no recovery move
+  // Since when the AGV, told to move, has stayed within `radius` of `from`.
+  struct Stall {
+    Vec2 from;
+    double since = -1.0;  // < 0: not told to move
+    void track(bool moving, Vec2 position, double stamp, double radius);
+  };
+  Stall driving_;   // the policy's drive (held())
+  Stall recovery_;  // the recovery moves commanded (commanded())
 };
 
 }  // namespace agv
